@@ -1,0 +1,291 @@
+"""The in-process plant: state, command, events, RK4 stepping and snapshots.
+
+``Simulator(case)`` solves the power flow, initialises every state (MODEL.md 6),
+builds the reduced network and then advances with :meth:`Simulator.step` (one RK4
+step of ``dt`` with the current command). Events apply at the start of the first step
+whose time has reached theirs; a topology change rebuilds the reduced network. The
+ROS plant node wraps exactly this class.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+from typing import Callable, Iterable
+
+import numpy as np
+
+from . import kernel as K
+from .case import Case, load_case
+from .events import Event
+from .model import StateLayout, initial_state, machine_parameters, upfc_parameters
+from .network import Fault, Topology, build_network
+from .powerflow import solve_power_flow
+from .snapshot import GridSnapshot
+
+NEWTON_FAIL = 1e-8  # network residual above which a state counts as diverged
+
+
+class CommandError(ValueError):
+    """A UPFC command that must not reach the integrator."""
+
+
+class Diverged(RuntimeError):
+    """The state became non-finite or the network stopped solving."""
+
+    def __init__(self, event: Event):
+        self.event = event
+        super().__init__(event.describe())
+
+
+def validate_command(case: Case, cmd: np.ndarray) -> None:
+    """Raise :class:`CommandError` unless ``cmd`` (n_upfc x 4) is finite and in range."""
+    if cmd.shape != (len(case.upfcs), 4):
+        raise CommandError(f"command shape {cmd.shape} != ({len(case.upfcs)}, 4)")
+    for j, u in enumerate(case.upfcs):
+        row = cmd[j]
+        if not np.all(np.isfinite(row)):
+            raise CommandError(f"{u.name}: non-finite value in {row.tolist()}")
+        for col, name in ((K.M_SH, "m_sh"), (K.M_SR, "m_sr")):
+            if not 0.0 <= row[col] <= u.m_max:
+                raise CommandError(f"{u.name}: {name} = {row[col]:.6g} outside [0, {u.m_max:g}]")
+
+
+class Simulator:
+    """A case, its state and command, stepped by classical RK4 at ``dt``."""
+
+    def __init__(self, case: Case | str, dt: float | None = None, events: Iterable[Event] = ()):
+        self.case = load_case(case) if isinstance(case, str) else case
+        self.dt = float(dt if dt is not None else self.case.dt)
+        c = self.case
+        self.power_flow = solve_power_flow(c)
+        self.mp = machine_parameters(c)
+        self.up = upfc_parameters(c)
+        self.x0, self.cmd0 = initial_state(c, self.power_flow, self.mp)
+        self.mp0 = self.mp.copy()
+        self.x = self.x0.copy()
+        self.cmd = self.cmd0.copy()
+        self.layout = StateLayout(self.mp.shape[0], self.up.shape[0])
+        self.machine_names = [g.name for g in c.generators if g.model != "infinite"]
+        self.upfc_names = [u.name for u in c.upfcs]
+        self.bus_names = [b.name for b in c.buses]
+        idx = c.bus_index()
+        load_s = [0j] * len(c.buses)
+        for ld in c.loads:
+            load_s[idx[ld.bus]] += ld.p + 1j * ld.q
+        self.topology = Topology(load_s=tuple(load_s))
+        self._ref_angle = None  # infinite-bus angle, the out-of-step reference if present
+        for g in c.generators:
+            if g.model == "infinite":
+                self._ref_angle = float(np.angle(self.power_flow.v[idx[g.bus]]))
+        self.uguess = np.zeros(2 * len(c.upfcs))
+        for j, u in enumerate(c.upfcs):
+            vs = self.power_flow.v[idx[u.bus]]
+            self.uguess[2 * j], self.uguess[2 * j + 1] = vs.real / abs(vs), vs.imag / abs(vs)
+        self.step_index = 0
+        self.pending: list[Event] = sorted(events, key=lambda e: e.time)
+        self.log: list[Event] = []
+        self._out_of_step: set[str] = set()
+        self.listeners: list[Callable[[Event], None]] = []
+        self._rebuild()
+
+    # ------------------------------------------------------------------ basics
+    @property
+    def t(self) -> float:
+        """Simulated time (s), ``step_index * dt`` exactly."""
+        return self.step_index * self.dt
+
+    def _rebuild(self) -> None:
+        self.net = build_network(self.case, self.power_flow.v, self.topology)
+        self.up[:, K.UP_YSE_RE] = self.net.upfc_yse.real
+        self.up[:, K.UP_YSE_IM] = self.net.upfc_yse.imag
+
+    def _args(self):
+        n = self.net
+        return (self.case.omega0, n.a0, n.c_fixed, n.machine_node, self.mp, n.upfc_s, n.upfc_far, self.up)
+
+    def set_command(self, cmd: np.ndarray) -> None:
+        """Apply a full command (n_upfc x 4); raises :class:`CommandError` if invalid."""
+        cmd = np.asarray(cmd, float)
+        validate_command(self.case, cmd)
+        self.cmd[:] = cmd
+
+    def derivatives(self) -> np.ndarray:
+        """``dx/dt`` at the current state and command."""
+        om, a0, cf, mn, mp, us, uf, up = self._args()
+        dx, _ = K.derivatives(self.x, self.cmd, om, a0, cf, mn, mp, us, uf, up, self.uguess)
+        return dx
+
+    # ------------------------------------------------------------------ events
+    def schedule(self, event: Event) -> None:
+        """Queue an event for its time (one in the past applies at the next step)."""
+        self.pending.append(event)
+        self.pending.sort(key=lambda e: e.time)
+
+    def _apply_due(self) -> None:
+        t_now = self.t + 1e-9 * self.dt
+        while self.pending and self.pending[0].time <= t_now:
+            self.apply_event(self.pending.pop(0))
+
+    def apply_event(self, ev: Event) -> None:
+        """Execute ``ev`` now (its logged time is the current sim time)."""
+        ev = ev.at(self.t)
+        c, topo = self.case, self.topology
+        names = {br.name for br in c.branches}
+        if ev.line is not None and ev.line not in names:
+            raise ValueError(f"event {ev.kind}: no line {ev.line!r} in case {c.name}")
+        if ev.bus is not None and ev.bus not in self.bus_names:
+            raise ValueError(f"event {ev.kind}: no bus {ev.bus!r} in case {c.name}")
+        if ev.machine is not None and ev.machine not in self.machine_names:
+            raise ValueError(f"event {ev.kind}: no machine {ev.machine!r} in case {c.name}")
+        k = ev.kind
+        if k == "fault":
+            f = Fault(bus=ev.bus, line=ev.line, fraction=ev.fraction, z=complex(ev.fault_r, ev.fault_x))
+            self.topology = topo.changed(faults=topo.faults + (f,))
+        elif k == "clear":
+            hit = [f for f in topo.faults
+                   if (ev.bus is None and ev.line is None) or f.bus == ev.bus
+                   or (ev.line is not None and f.line == ev.line)]
+            if not hit:
+                raise ValueError(f"event clear: no active fault at {ev.target or 'any location'}")
+            opened = set(topo.open_branches)
+            if ev.open_line:
+                opened |= {f.line for f in hit if f.line is not None}
+                if ev.line is not None:
+                    opened.add(ev.line)
+            self.topology = topo.changed(
+                faults=tuple(f for f in topo.faults if f not in hit), open_branches=frozenset(opened))
+        elif k == "open_line":
+            self.topology = topo.changed(open_branches=topo.open_branches | {ev.line})
+        elif k == "close_line":
+            self.topology = topo.changed(open_branches=topo.open_branches - {ev.line})
+        elif k in ("load_step", "load_shed"):
+            b = self.bus_names.index(ev.bus)
+            s = list(topo.load_s)
+            if k == "load_shed":
+                s[b] = 0j
+            elif ev.scale is not None:
+                s[b] = s[b] * ev.scale
+            else:
+                s[b] = complex(ev.p if ev.p is not None else s[b].real,
+                               ev.q if ev.q is not None else s[b].imag)
+            self.topology = topo.changed(load_s=tuple(s))
+        elif k in ("pm_step", "vref_step"):
+            i = self.machine_names.index(ev.machine)
+            col = K.MP_PM if k == "pm_step" else K.MP_VREF
+            if k == "vref_step" and self.mp[i, K.MP_EXC] < 0.5:
+                raise ValueError(f"event vref_step: machine {ev.machine} has no exciter")
+            self.mp[i, col] = ev.value if ev.value is not None else self.mp[i, col] * ev.scale
+        else:
+            raise ValueError(f"unknown event kind {k!r}")
+        if self.topology is not topo:
+            self._rebuild()
+        self._record(ev)
+
+    def _record(self, ev: Event) -> None:
+        self.log.append(ev)
+        for cb in self.listeners:
+            cb(ev)
+
+    # ------------------------------------------------------------------ stepping
+    def step(self, n: int = 1) -> None:
+        """Advance ``n`` steps with the current command, executing due events."""
+        om, _, _, _, _, _, _, _ = self._args()
+        for _ in range(n):
+            if self.pending:
+                self._apply_due()
+            n_ = self.net
+            xn, resid = K.rk4_step(self.x, self.cmd, self.dt, om, n_.a0, n_.c_fixed, n_.machine_node,
+                                   self.mp, n_.upfc_s, n_.upfc_far, self.up, self.uguess)
+            self._accept(xn, resid)
+
+    def advance_frozen(self, n: int) -> None:
+        """``n`` steps with the command frozen, in compiled batches between events."""
+        end = self.step_index + n
+        while self.step_index < end:
+            self._apply_due()
+            todo = end - self.step_index
+            if self.pending:
+                todo = min(todo, max(1, math.ceil((self.pending[0].time - self.t) / self.dt - 1e-9)))
+            n_ = self.net
+            xn, done, worst = K.rk4_run(self.x, self.cmd, self.dt, todo, self.case.omega0, n_.a0,
+                                         n_.c_fixed, n_.machine_node, self.mp, n_.upfc_s, n_.upfc_far,
+                                         self.up, self.uguess)
+            self.step_index += done - 1
+            self._accept(xn, worst)
+
+    def _accept(self, xn: np.ndarray, resid: float) -> None:
+        if resid > NEWTON_FAIL or not np.all(np.isfinite(xn)):
+            ev = Event(kind="diverged", time=self.t + self.dt,
+                       detail=f"non-finite state or network residual {resid:.3g}")
+            self._record(ev)
+            raise Diverged(ev)
+        self.x = xn
+        self.step_index += 1
+        self._check_synchronism()
+
+    def _check_synchronism(self) -> None:
+        lay = self.layout
+        d = self.x[lay.delta]
+        if self._ref_angle is not None:
+            ref = self._ref_angle
+        else:
+            m = self.mp[:, K.MP_M]
+            ref = float(np.dot(m, d) / m.sum())
+        far = np.abs(d - ref) > math.pi
+        if far.any():
+            for i in np.flatnonzero(far):
+                name = self.machine_names[i]
+                if name not in self._out_of_step:
+                    self._out_of_step.add(name)
+                    self._record(Event(kind="out_of_step", time=self.t, machine=name,
+                                       detail=f"angle {math.degrees(d[i] - ref):.1f} deg from the reference"))
+
+    # ------------------------------------------------------------------ outputs
+    def snapshot(self) -> GridSnapshot:
+        """The measurable quantities at the current step (``/grid/state``)."""
+        n = self.net
+        v, u, mach, dev, _ = K.outputs(self.x, self.cmd, n.a0, n.c_fixed, n.machine_node, self.mp,
+                                       n.upfc_s, n.upfc_far, self.up, self.uguess.copy())
+        vk = v[0::2] + 1j * v[1::2]
+        vb = (n.recover @ vk + n.recover0)[: len(self.bus_names)]
+        lay = self.layout
+        return GridSnapshot(
+            step=self.step_index, t=self.t, topology_version=self.topology.version,
+            case_name=self.case.name, bus_names=self.bus_names, bus_voltage=np.abs(vb),
+            bus_angle=np.angle(vb), machine_names=self.machine_names,
+            delta=self.x[lay.delta].copy(), omega=1.0 + self.x[lay.w], pe=mach[:, 0].copy(),
+            pm=self.mp[:, K.MP_PM].copy(), eq_prime=self.x[lay.eq].copy(),
+            efd=self.x[lay.efd].copy(), vt=mach[:, 1].copy(), upfc_names=self.upfc_names,
+            vdc=self.x[lay.vdc].copy(), m_sh=self.cmd[:, K.M_SH].copy(),
+            phi_sh=self.cmd[:, K.PHI_SH].copy(), m_sr=self.cmd[:, K.M_SR].copy(),
+            phi_sr=self.cmd[:, K.PHI_SR].copy(), p_sh=dev[:, 0].copy(), p_sr=dev[:, 1].copy(),
+            q_sh=dev[:, 2].copy(), p_line=dev[:, 3].copy(), q_line=dev[:, 4].copy(),
+            active_faults=[f.label for f in self.topology.faults],
+        )
+
+    def full_voltages(self) -> np.ndarray:
+        """Complex voltage of every node of the full network (buses first)."""
+        n = self.net
+        v, _, _, _, _ = K.outputs(self.x, self.cmd, n.a0, n.c_fixed, n.machine_node, self.mp,
+                                  n.upfc_s, n.upfc_far, self.up, self.uguess.copy())
+        return n.recover @ (v[0::2] + 1j * v[1::2]) + n.recover0
+
+    def branch_flow(self, name: str) -> complex:
+        """Complex power entering branch ``name`` at its from-bus (pu); 0 when open.
+
+        For the UPFC's line this includes the series converter's source."""
+        segs = self.net.branch_nodes.get(name)
+        if not segs:
+            return 0j
+        vf = self.full_voltages()
+        i, j, z, b, tap = segs[0]
+        vi, vj = vf[i], vf[j]
+        src = 0j
+        for k, u in enumerate(self.case.upfcs):
+            if u.line == name:
+                vs = vf[i]
+                kp = u.k_pwm * self.cmd[k, K.M_SR] * self.x[self.layout.vdc][k]
+                src = kp * np.exp(1j * (np.angle(vs) - self.cmd[k, K.PHI_SR]))
+        cur = (vi / tap + src - vj) / z / tap + 0.5j * b * vi
+        return complex(vi * np.conj(cur))
