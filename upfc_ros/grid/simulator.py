@@ -112,9 +112,34 @@ class Simulator:
 
     def derivatives(self) -> np.ndarray:
         """``dx/dt`` at the current state and command."""
+        return self.f(self.x, self.cmd)
+
+    def f(self, x: np.ndarray, cmd: np.ndarray) -> np.ndarray:
+        """``dx/dt = f(x, cmd)`` of the model in the current topology (no side effects);
+        what the linearisation and model-based controllers evaluate."""
         om, a0, cf, mn, mp, us, uf, up = self._args()
-        dx, _ = K.derivatives(self.x, self.cmd, om, a0, cf, mn, mp, us, uf, up, self.uguess)
+        dx, _ = K.derivatives(x, cmd, om, a0, cf, mn, mp, us, uf, up, self.uguess.copy())
         return dx
+
+    def electrical_power(self, x: np.ndarray, cmd: np.ndarray) -> np.ndarray:
+        """Machine electrical powers ``Pe`` (pu) at ``(x, cmd)`` in the current topology."""
+        n = self.net
+        _, _, mach, _, _ = K.outputs(x, cmd, n.a0, n.c_fixed, n.machine_node, self.mp,
+                                     n.upfc_s, n.upfc_far, self.up, self.uguess.copy())
+        return mach[:, 0].copy()
+
+    def state_from_snapshot(self, snap: GridSnapshot) -> tuple[np.ndarray, np.ndarray]:
+        """The model state and command a snapshot describes; adopts its open branches
+        and mechanical powers (what a model-based controller can know from SCADA)."""
+        if set(snap.open_branches) != set(self.topology.open_branches):
+            self.topology = self.topology.changed(open_branches=frozenset(snap.open_branches))
+            self._rebuild()
+        self.mp[:, K.MP_PM] = snap.pm
+        lay = self.layout
+        x = np.empty(lay.size)
+        x[lay.delta], x[lay.w], x[lay.eq] = snap.delta, snap.omega - 1.0, snap.eq_prime
+        x[lay.efd], x[lay.vdc] = snap.efd, snap.vdc
+        return x, snap.command
 
     # ------------------------------------------------------------------ events
     def schedule(self, event: Event) -> None:
@@ -122,7 +147,8 @@ class Simulator:
         self.pending.append(event)
         self.pending.sort(key=lambda e: e.time)
 
-    def _apply_due(self) -> None:
+    def apply_due_events(self) -> None:
+        """Execute every pending event whose time has come."""
         t_now = self.t + 1e-9 * self.dt
         while self.pending and self.pending[0].time <= t_now:
             self.apply_event(self.pending.pop(0))
@@ -193,7 +219,7 @@ class Simulator:
         om, _, _, _, _, _, _, _ = self._args()
         for _ in range(n):
             if self.pending:
-                self._apply_due()
+                self.apply_due_events()
             n_ = self.net
             xn, resid = K.rk4_step(self.x, self.cmd, self.dt, om, n_.a0, n_.c_fixed, n_.machine_node,
                                    self.mp, n_.upfc_s, n_.upfc_far, self.up, self.uguess)
@@ -203,7 +229,7 @@ class Simulator:
         """``n`` steps with the command frozen, in compiled batches between events."""
         end = self.step_index + n
         while self.step_index < end:
-            self._apply_due()
+            self.apply_due_events()
             todo = end - self.step_index
             if self.pending:
                 todo = min(todo, max(1, math.ceil((self.pending[0].time - self.t) / self.dt - 1e-9)))
@@ -262,6 +288,7 @@ class Simulator:
             phi_sr=self.cmd[:, K.PHI_SR].copy(), p_sh=dev[:, 0].copy(), p_sr=dev[:, 1].copy(),
             q_sh=dev[:, 2].copy(), p_line=dev[:, 3].copy(), q_line=dev[:, 4].copy(),
             active_faults=[f.label for f in self.topology.faults],
+            open_branches=sorted(self.topology.open_branches),
         )
 
     def full_voltages(self) -> np.ndarray:

@@ -43,6 +43,7 @@ class GridSnapshot:
     p_line: np.ndarray  # pu, delivered at the series branch's far node
     q_line: np.ndarray  # pu
     active_faults: list[str] = field(default_factory=list)
+    open_branches: list[str] = field(default_factory=list)  # lines/transformers out of service
 
     @property
     def command(self) -> np.ndarray:

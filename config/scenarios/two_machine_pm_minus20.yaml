@@ -1,0 +1,7 @@
+name: two_machine_pm_minus20
+description: Mechanical power of G1 reduced by 20 % at 0.5 s; UPFC commands frozen.
+case: two_machine
+duration: 10.0
+decimation: 10
+events:
+  - {time: 0.5, kind: pm_step, machine: G1, scale: 0.8}

@@ -1,0 +1,155 @@
+"""In-process closed loop: the plant and its controllers stepped together.
+
+The order of one plant step ``k`` (``t = k*dt``) is the contract that the ROS plant in
+lockstep mode reproduces exactly:
+
+1. execute the events due at ``t``;
+2. deliver the reference steps due at ``t`` and the estimates produced at step ``k-1``;
+3. activate controllers whose start time has come (``reset`` from the applied
+   command: bumpless) and take over their channels (the newest owner wins);
+4. take the snapshot ``s_k`` and call ``update(t, s_k)`` on every controller due at
+   ``k`` (each at its own sample period, counted from its activation step);
+5. merge the owners' channel values into the command, validate it, and integrate one
+   RK4 step to ``k+1``.
+
+The snapshot recorded at ``k`` shows the command applied during step ``k-1 -> k``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Iterable, Sequence
+
+import numpy as np
+
+from ..grid.simulator import Diverged, Simulator
+from ..grid.trajectory import Trajectory
+from .base import CHANNEL_INDEX, Channel, Controller, Estimate, merge_update
+
+
+@dataclass
+class Entry:
+    """A controller with its activation window (s of sim time)."""
+
+    controller: Controller
+    start: float = 0.0
+    stop: float = math.inf
+    active: bool = False
+    start_step: int = -1
+    period_steps: int = 1
+    first_output: dict[Channel, float] = field(default_factory=dict)
+
+
+@dataclass
+class RunResult:
+    trajectory: Trajectory
+    diverged: bool
+    estimates: list[tuple[float, Estimate]]
+    activation_jumps: dict[str, float]  # controller -> largest |first output - applied|
+
+
+def run_closed_loop(sim: Simulator, entries: Sequence[Entry], references: Iterable = (),
+                    duration: float = 5.0, decimation: int = 10, progress: bool = False,
+                    meta: dict | None = None) -> RunResult:
+    """Run ``sim`` with ``entries`` for ``duration`` seconds; record every ``decimation``
+    steps (and the last one)."""
+    dt = sim.dt
+    n_steps = int(round(duration / dt))
+    refs = sorted(references, key=lambda r: r.time)
+    owners: dict[Channel, str] = {}
+    pending_estimates: list[Estimate] = []
+    estimates: list[tuple[float, Estimate]] = []
+    jumps: dict[str, float] = {}
+    snaps = []
+    bar = _progress(n_steps, progress, sim.case.name)
+    diverged = False
+    try:
+        if not entries:
+            _run_frozen(sim, n_steps, decimation, snaps, bar)
+        for k in ([] if not entries else range(n_steps + 1)):
+            sim.apply_due_events()
+            t = sim.t
+            while refs and refs[0].time <= t + 1e-9 * dt:
+                r = refs.pop(0)
+                for e in entries:
+                    if e.active:
+                        e.controller.set_reference(**r.values)
+            for est in pending_estimates:
+                for e in entries:
+                    if e.active:
+                        e.controller.on_estimate(est)
+            pending_estimates = []
+            snap = None
+            due = []
+            for e in entries:
+                if e.active and t >= e.stop - 1e-9 * dt:
+                    e.active = False
+                    for ch in e.controller.channels:
+                        if owners.get(ch) == e.controller.name:
+                            del owners[ch]
+                if not e.active and e.start_step < 0 and t >= e.start - 1e-9 * dt:
+                    snap = snap or sim.snapshot()
+                    e.controller.reset(sim.cmd.copy(), snap)
+                    e.active, e.start_step = True, k
+                    e.period_steps = max(1, int(round(e.controller.sample_period / dt)))
+                    for ch in e.controller.channels:
+                        owners[ch] = e.controller.name
+                if e.active and (k - e.start_step) % e.period_steps == 0:
+                    due.append(e)
+            if due or k % decimation == 0 or k == n_steps:
+                snap = snap or sim.snapshot()
+            if k % decimation == 0 or k == n_steps:
+                snaps.append(snap)
+            if k == n_steps:
+                break
+            if due:
+                cmd = sim.cmd.copy()
+                for e in due:
+                    upd = e.controller.update(t, snap)
+                    mine = {ch: v for ch, v in upd.items() if owners.get(ch) == e.controller.name}
+                    if k == e.start_step:
+                        jumps[e.controller.name] = max(
+                            (abs(v - cmd[sim.upfc_names.index(ch[0]), CHANNEL_INDEX[ch[1]]]) for ch, v in mine.items()),
+                            default=0.0)
+                    merge_update(cmd, sim.upfc_names, mine)
+                    est = e.controller.estimate()
+                    if est is not None:
+                        pending_estimates.append(est)
+                        estimates.append((t, est))
+                sim.set_command(cmd)
+            sim.step()
+            if bar is not None and k % 100 == 0:
+                bar.update(100)
+    except Diverged:
+        diverged = True
+        snaps.append(sim.snapshot())  # the last good state: the failed step was not accepted
+    finally:
+        if bar is not None:
+            bar.close()
+    info = dict(meta or {})
+    info.update(case=sim.case.name, dt=dt, controllers=[e.controller.name for e in entries])
+    traj = Trajectory.from_snapshots(snaps, events=[ev.to_dict() for ev in sim.log], meta=info)
+    return RunResult(trajectory=traj, diverged=diverged, estimates=estimates, activation_jumps=jumps)
+
+
+def _run_frozen(sim: Simulator, n_steps: int, decimation: int, snaps: list, bar) -> None:
+    """No controller: compiled batches of ``decimation`` steps between snapshots."""
+    k = 0
+    while True:
+        sim.apply_due_events()
+        snaps.append(sim.snapshot())
+        if k >= n_steps:
+            return
+        n = min(decimation, n_steps - k)
+        sim.advance_frozen(n)
+        k += n
+        if bar is not None:
+            bar.update(n)
+
+
+def _progress(total: int, enabled: bool, label: str):
+    if not enabled:
+        return None
+    from tqdm import tqdm
+    return tqdm(total=total, unit="step", desc=f"simulate {label}", unit_scale=True, leave=False)
