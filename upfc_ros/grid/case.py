@@ -159,6 +159,14 @@ class Case:
         gens = tuple(g if g.model == "infinite" else replace(g, model=model) for g in self.generators)
         return replace(self, generators=gens)
 
+    def without_upfcs(self, keep_series_reactance: bool = True) -> "Case":
+        """A copy with the UPFCs removed. By default each UPFC's series coupling
+        reactance ``x_sr`` stays in its line (the same passive network, converters
+        out); with ``keep_series_reactance=False`` the lines revert to their own data."""
+        xsr = {u.line: u.x_sr for u in self.upfcs} if keep_series_reactance else {}
+        branches = tuple(replace(b, x=b.x + xsr[b.name]) if b.name in xsr else b for b in self.branches)
+        return replace(self, upfcs=(), branches=branches)
+
     def with_damping(self, D: float | Mapping[str, float]) -> "Case":
         """A copy with the damping coefficient D (pu) set for all or the named machines."""
         def pick(g: Generator) -> float:
@@ -378,10 +386,6 @@ def parse_case(data: Any, source: str = "<dict>") -> Case:
         if br.from_bus != u.bus:
             raise r.err("line", f"line {u.line!r} starts at bus {br.from_bus!r}, not at the UPFC's "
                                 f"sending bus {u.bus!r}; set its 'from' to {u.bus!r}")
-        m0 = _bus_v_guess(buses, u.bus) / (u.k_pwm * u.vdc0)
-        if m0 > u.m_max:
-            raise r.err("vdc0", f"the floating point needs m_SH = {m0:.3f} > m_max = {u.m_max:g}; "
-                                "raise vdc0 or m_max")
         upfcs.append(u)
     upfc_lines = {u.line for u in upfcs}
     for br in branches:
@@ -399,10 +403,6 @@ def parse_case(data: Any, source: str = "<dict>") -> Case:
         shunts=tuple(shunts), generators=tuple(gens), upfcs=tuple(upfcs), dt=dt,
         title=top.str("title", ""), source=top.str("source", ""),
     )
-
-
-def _bus_v_guess(buses: list[Bus], name: str) -> float:
-    return next(b.v for b in buses if b.name == name)
 
 
 def _parse_generator(source: str, i: int, raw: Any, bus_ref, s_base: float) -> Generator:

@@ -245,16 +245,37 @@ def rk4_step(x, cmd, dt, omega0, a0, cfix, mnode, mp, us, uf, up, uguess):
 
 
 @njit(cache=True)
-def rk4_run(x, cmd, dt, nsteps, omega0, a0, cfix, mnode, mp, us, uf, up, uguess):
-    """``nsteps`` RK4 steps with the command frozen; stops early on a bad state.
+def out_of_step(x, mp, nm, ref_angle, reported):
+    """Index of the first machine not yet ``reported`` whose rotor angle is more than
+    pi from the reference (the infinite bus angle, or the centre of inertia when
+    ``ref_angle`` is NaN); -1 if none."""
+    if math.isnan(ref_angle):
+        num, den = 0.0, 0.0
+        for i in range(nm):
+            num += mp[i, MP_M] * x[i]
+            den += mp[i, MP_M]
+        ref = num / den
+    else:
+        ref = ref_angle
+    for i in range(nm):
+        if not reported[i] and abs(x[i] - ref) > math.pi:
+            return i
+    return -1
+
+
+@njit(cache=True)
+def rk4_run(x, cmd, dt, nsteps, omega0, a0, cfix, mnode, mp, us, uf, up, uguess, ref_angle, reported):
+    """``nsteps`` RK4 steps with the command frozen; stops early after a step that
+    diverged or that took a machine out of step (see :func:`out_of_step`).
 
     Returns the final state, the steps done and the worst Newton residual.
     """
     worst = 0.0
+    nm = mnode.shape[0]
     for n in range(nsteps):
         xn, r = rk4_step(x, cmd, dt, omega0, a0, cfix, mnode, mp, us, uf, up, uguess)
         worst = max(worst, r)
-        if not np.all(np.isfinite(xn)) or r > 1e-8:
+        if not np.all(np.isfinite(xn)) or r > 1e-8 or out_of_step(xn, mp, nm, ref_angle, reported) >= 0:
             return xn, n + 1, worst
         x = xn
     return x, nsteps, worst

@@ -125,6 +125,10 @@ def initial_state(case: Case, pf: PowerFlowResult, mp: np.ndarray) -> tuple[np.n
     for j, u in enumerate(case.upfcs):
         x[lay.vdc][j] = u.vdc0
         cmd[j, K.M_SH] = abs(pf.v[idx[u.bus]]) / (u.k_pwm * u.vdc0)
+        if cmd[j, K.M_SH] > u.m_max:
+            raise CaseError(case.source_file, f"upfcs[{j}].vdc0",
+                            f"the floating point needs m_SH = {cmd[j, K.M_SH]:.3f} > m_max = "
+                            f"{u.m_max:g}; raise vdc0 or m_max")
         cmd[j, K.PHI_SH] = 0.0
         cmd[j, K.M_SR] = 0.0
         cmd[j, K.PHI_SR] = math.radians(u.phi_sr0_deg)

@@ -74,7 +74,7 @@ class Simulator:
         for ld in c.loads:
             load_s[idx[ld.bus]] += ld.p + 1j * ld.q
         self.topology = Topology(load_s=tuple(load_s))
-        self._ref_angle = None  # infinite-bus angle, the out-of-step reference if present
+        self._ref_angle = math.nan  # infinite-bus angle, the out-of-step reference if present
         for g in c.generators:
             if g.model == "infinite":
                 self._ref_angle = float(np.angle(self.power_flow.v[idx[g.bus]]))
@@ -85,7 +85,7 @@ class Simulator:
         self.step_index = 0
         self.pending: list[Event] = sorted(events, key=lambda e: e.time)
         self.log: list[Event] = []
-        self._out_of_step: set[str] = set()
+        self._out_of_step = np.zeros(len(self.machine_names), np.bool_)
         self.listeners: list[Callable[[Event], None]] = []
         self._rebuild()
 
@@ -236,7 +236,7 @@ class Simulator:
             n_ = self.net
             xn, done, worst = K.rk4_run(self.x, self.cmd, self.dt, todo, self.case.omega0, n_.a0,
                                          n_.c_fixed, n_.machine_node, self.mp, n_.upfc_s, n_.upfc_far,
-                                         self.up, self.uguess)
+                                         self.up, self.uguess, self._ref_angle, self._out_of_step)
             self.step_index += done - 1
             self._accept(xn, worst)
 
@@ -251,21 +251,16 @@ class Simulator:
         self._check_synchronism()
 
     def _check_synchronism(self) -> None:
-        lay = self.layout
-        d = self.x[lay.delta]
-        if self._ref_angle is not None:
-            ref = self._ref_angle
-        else:
+        while True:
+            i = K.out_of_step(self.x, self.mp, len(self.machine_names), self._ref_angle, self._out_of_step)
+            if i < 0:
+                return
+            self._out_of_step[i] = True
+            d = self.x[self.layout.delta]
             m = self.mp[:, K.MP_M]
-            ref = float(np.dot(m, d) / m.sum())
-        far = np.abs(d - ref) > math.pi
-        if far.any():
-            for i in np.flatnonzero(far):
-                name = self.machine_names[i]
-                if name not in self._out_of_step:
-                    self._out_of_step.add(name)
-                    self._record(Event(kind="out_of_step", time=self.t, machine=name,
-                                       detail=f"angle {math.degrees(d[i] - ref):.1f} deg from the reference"))
+            ref = self._ref_angle if not math.isnan(self._ref_angle) else float(np.dot(m, d) / m.sum())
+            self._record(Event(kind="out_of_step", time=self.t, machine=self.machine_names[i],
+                               detail=f"angle {math.degrees(d[i] - ref):.1f} deg from the reference"))
 
     # ------------------------------------------------------------------ outputs
     def snapshot(self) -> GridSnapshot:
