@@ -128,7 +128,8 @@ def run_closed_loop(sim: Simulator, entries: Sequence[Entry], references: Iterab
         if bar is not None:
             bar.close()
     info = dict(meta or {})
-    info.update(case=sim.case.name, dt=dt, controllers=[e.controller.name for e in entries])
+    info.update(case=sim.case.name, dt=dt, f0_hz=sim.case.f0_hz,
+                controllers=[e.controller.name for e in entries])
     traj = Trajectory.from_snapshots(snaps, events=[ev.to_dict() for ev in sim.log], meta=info)
     return RunResult(trajectory=traj, diverged=diverged, estimates=estimates, activation_jumps=jumps)
 

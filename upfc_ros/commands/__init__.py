@@ -1,0 +1,1 @@
+"""Sub-commands of ``upfc-ros``: each module has ``register(subparsers)`` and ``run(args)``."""
