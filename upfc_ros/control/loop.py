@@ -4,7 +4,8 @@ The order of one plant step ``k`` (``t = k*dt``) is the contract that the ROS pl
 lockstep mode reproduces exactly:
 
 1. execute the events due at ``t``;
-2. deliver the reference steps due at ``t`` and the estimates produced at step ``k-1``;
+2. deliver the reference steps due at ``t`` and the estimates produced at step ``k-1``
+   to every controller, active or not yet (as a ROS node receives its topics);
 3. activate controllers whose start time has come (``reset`` from the applied
    command: bumpless) and take over their channels (the newest owner wins);
 4. take the snapshot ``s_k`` and call ``update(t, s_k)`` on every controller due at
@@ -73,12 +74,10 @@ def run_closed_loop(sim: Simulator, entries: Sequence[Entry], references: Iterab
             while refs and refs[0].time <= t + 1e-9 * dt:
                 r = refs.pop(0)
                 for e in entries:
-                    if e.active:
-                        e.controller.set_reference(**r.values)
+                    e.controller.set_reference(**r.values)
             for est in pending_estimates:
                 for e in entries:
-                    if e.active:
-                        e.controller.on_estimate(est)
+                    e.controller.on_estimate(est)
             pending_estimates = []
             snap = None
             due = []
