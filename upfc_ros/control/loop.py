@@ -22,8 +22,6 @@ import math
 from dataclasses import dataclass, field
 from typing import Iterable, Sequence
 
-import numpy as np
-
 from ..grid.simulator import Diverged, Simulator
 from ..grid.trajectory import Trajectory
 from .base import CHANNEL_INDEX, Channel, Controller, Estimate, merge_update

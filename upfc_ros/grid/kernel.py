@@ -20,7 +20,9 @@ synchronised to their sending bus: ``V_SH = k m_SH Vdc exp(-j phi_SH) u``,
 given ``u`` the network is linear, ``A V = b0 + C u``; one LU solve with ``1 + 2 nu``
 right-hand sides gives ``V(u) = X0 + Xc u``, and the remaining ``2 nu`` equations
 ``u = g(V_s(u))`` are solved by Newton's method to 1e-13 (warm-started from the last
-solution). Every RK4 stage does this at its own state: no stale voltages.
+solution; a zero guess starts from the direction of ``V_s`` without the converters'
+sources, which needs no history). Every RK4 stage does this at its own state: no stale
+voltages.
 """
 
 from __future__ import annotations
@@ -102,6 +104,11 @@ def network_solution(x, cmd, a0, cfix, mnode, mp, us, uf, up, uguess):
         rhs[kf + 1, c1] += cf.real
     sol = np.linalg.solve(a, rhs)
     u = uguess.copy()
+    for j in range(nu):  # no guess given: start from V_s without the converters' sources
+        if u[2 * j] == 0.0 and u[2 * j + 1] == 0.0:
+            ks = 2 * us[j]
+            mag0 = math.sqrt(sol[ks, 0] ** 2 + sol[ks + 1, 0] ** 2)
+            u[2 * j], u[2 * j + 1] = (sol[ks, 0] / mag0, sol[ks + 1, 0] / mag0) if mag0 > 0 else (1.0, 0.0)
     resid = 0.0
     if nu > 0:
         nv = 2 * nu

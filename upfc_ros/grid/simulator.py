@@ -116,16 +116,22 @@ class Simulator:
 
     def f(self, x: np.ndarray, cmd: np.ndarray) -> np.ndarray:
         """``dx/dt = f(x, cmd)`` of the model in the current topology (no side effects);
-        what the linearisation and model-based controllers evaluate."""
+        what the linearisation and model-based controllers evaluate. The network is
+        solved from no history (``x`` may be far from the plant's state); raises
+        :class:`Diverged` if it does not solve."""
         om, a0, cf, mn, mp, us, uf, up = self._args()
-        dx, _ = K.derivatives(x, cmd, om, a0, cf, mn, mp, us, uf, up, self.uguess.copy())
+        dx, resid = K.derivatives(x, cmd, om, a0, cf, mn, mp, us, uf, up, np.zeros_like(self.uguess))
+        if resid > NEWTON_FAIL:
+            raise Diverged(Event(kind="diverged", time=self.t, detail=f"network residual {resid:.3g} at the given state"))
         return dx
 
     def electrical_power(self, x: np.ndarray, cmd: np.ndarray) -> np.ndarray:
         """Machine electrical powers ``Pe`` (pu) at ``(x, cmd)`` in the current topology."""
         n = self.net
-        _, _, mach, _, _ = K.outputs(x, cmd, n.a0, n.c_fixed, n.machine_node, self.mp,
-                                     n.upfc_s, n.upfc_far, self.up, self.uguess.copy())
+        _, _, mach, _, resid = K.outputs(x, cmd, n.a0, n.c_fixed, n.machine_node, self.mp,
+                                         n.upfc_s, n.upfc_far, self.up, np.zeros_like(self.uguess))
+        if resid > NEWTON_FAIL:
+            raise Diverged(Event(kind="diverged", time=self.t, detail=f"network residual {resid:.3g} at the given state"))
         return mach[:, 0].copy()
 
     def state_from_snapshot(self, snap: GridSnapshot) -> tuple[np.ndarray, np.ndarray]:

@@ -1,0 +1,2 @@
+source: "MODEL.md 9.4; gamma chosen in docs/controllers.md (estimator section)"
+gamma: 1.0

@@ -1,0 +1,1 @@
+"""Analysis of recorded runs: pure numpy/scipy functions on arrays ``(t, y)``."""

@@ -1,0 +1,131 @@
+"""From a scenario's controller entries to running controllers.
+
+``make_controller(spec, case)`` builds one controller from a
+:class:`~upfc_ros.scenario.ControllerSpec`: the preset (``spec.preset``, or the default
+of :func:`~upfc_ros.control.presets.default_preset_name` for the case), overridden key by
+key by ``spec.params``; the device and machine default to the case's first UPFC and
+first dynamic machine. The ROS controller nodes call exactly this.
+``run_scenario(scenario)`` runs a scenario in-process (``upfc-ros simulate``).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Callable
+
+from ..grid.case import Case, CaseError
+from ..grid.simulator import Simulator
+from ..scenario import ControllerSpec, Scenario, load_scenario
+from .backstepping import BackstepperDamper
+from .base import Controller
+from .estimator import DampingEstimator
+from .lead_lag import LeadLagDamper, LeadLagParams
+from .loop import Entry, RunResult, run_closed_loop
+from .presets import default_preset_name, load_preset, preset_path
+from .regulator import AcDcRegulator
+
+_COMMON = ("sample_period",)
+PARAMETERS: dict[str, tuple[str, ...]] = {
+    "ac_dc_regulator": ("cp", "ci", "m_sh_min", "m_sh_max", "phi_sh_max", "v_bus_ref", "vdc_ref",
+                        "bus") + _COMMON,
+    "lead_lag_damper": LeadLagParams.field_names() + ("other_machine",) + _COMMON,
+    "backstepping_damper": ("Kd", "KT", "KS", "m_max", "l3_min", "frame", "h_u", "h_t") + _COMMON,
+    "parameter_estimator": ("gamma",) + _COMMON,
+}
+
+
+def resolve_params(spec: ControllerSpec, case: Case) -> tuple[dict[str, Any], str]:
+    """The merged parameters (preset, then ``spec.params``) and the preset's file."""
+    allowed = PARAMETERS.get(spec.type)
+    if allowed is None:
+        raise CaseError(spec.name, "type", f"unknown controller type {spec.type!r}; "
+                                           f"known types: {', '.join(PARAMETERS)}")
+    name = spec.preset or default_preset_name(spec.type, case.name)
+    if name is None:
+        raise CaseError(str(preset_path(spec.type, f"tuned_{case.name}")), "preset",
+                        f"no preset for {spec.type} on case {case.name}: write tuned_{case.name}.yaml "
+                        f"(the small-signal tuning tool), or name a preset in the scenario")
+    params = load_preset(spec.type, name, allowed)
+    for k, v in spec.params.items():
+        if k not in allowed:
+            raise CaseError(spec.name, f"params.{k}", f"unknown parameter for {spec.type}; "
+                                                      f"allowed: {', '.join(allowed)}")
+        params[k] = v
+    return params, str(preset_path(spec.type, name))
+
+
+def make_controller(spec: ControllerSpec, case: Case) -> Controller:
+    """A controller for ``spec`` on ``case`` (see the module docstring)."""
+    params, source = resolve_params(spec, case)
+    machines = [g.name for g in case.generators if g.model != "infinite"]
+    if not case.upfcs and spec.type != "parameter_estimator":
+        raise CaseError(case.source_file, "upfcs", f"{spec.type} needs a UPFC; case {case.name} has none")
+    device = spec.device or (case.upfcs[0].name if case.upfcs else "")
+    machine = spec.machine or machines[0]
+    upfc = next((u for u in case.upfcs if u.name == device), None)
+    try:
+        return _BUILDERS[spec.type](spec, case, params, device, machine, machines, upfc)
+    except (TypeError, ValueError) as exc:
+        if isinstance(exc, CaseError):
+            raise
+        raise CaseError(source, spec.name, f"bad parameters: {exc}") from None
+
+
+def _regulator(spec, case, p, device, machine, machines, upfc) -> Controller:
+    return AcDcRegulator(device=device, bus=str(p.pop("bus", upfc.bus)), vdc0=upfc.vdc0,
+                         name=spec.name, **_floats(p, ("cp", "ci")))
+
+
+def _lead_lag(spec, case, p, device, machine, machines, upfc) -> Controller:
+    other = p.pop("other_machine", next((m for m in machines if m != machine), None))
+    ts = float(p.pop("sample_period", 1e-3))
+    p.setdefault("m_max", upfc.m_max)
+    params = LeadLagParams(**{k: (v if k == "input" else float(v)) for k, v in p.items()})
+    return LeadLagDamper(params, device=device, machine=machine, other_machine=other,
+                         phi0=math.radians(upfc.phi_sr0_deg), name=spec.name, sample_period=ts)
+
+
+def _backstepping(spec, case, p, device, machine, machines, upfc) -> Controller:
+    p.setdefault("m_max", upfc.m_max)
+    frame = str(p.pop("frame", "auto"))
+    return BackstepperDamper(case, device=device, machine=machine, frame=frame, name=spec.name,
+                             **_floats(p, ()))
+
+
+def _estimator(spec, case, p, device, machine, machines, upfc) -> Controller:
+    return DampingEstimator(case, machine=machine, name=spec.name, **_floats(p, ()))
+
+
+def _floats(p: dict[str, Any], keep: tuple[str, ...]) -> dict[str, Any]:
+    """Numbers as floats (YAML ints included); the ``keep`` keys (matrices) as given."""
+    out = {}
+    for k, v in p.items():
+        if k in keep:
+            out[k] = v
+        elif isinstance(v, bool) or not isinstance(v, (int, float)):
+            raise ValueError(f"{k} must be a number (got {v!r})")
+        else:
+            out[k] = float(v)
+    return out
+
+
+_BUILDERS: dict[str, Callable[..., Controller]] = {
+    "ac_dc_regulator": _regulator, "lead_lag_damper": _lead_lag,
+    "backstepping_damper": _backstepping, "parameter_estimator": _estimator,
+}
+
+
+def build_entries(scenario: Scenario) -> list[Entry]:
+    """One :class:`Entry` per controller of the scenario, with its activation window."""
+    return [Entry(make_controller(c, scenario.case), start=c.start, stop=c.stop)
+            for c in scenario.controllers]
+
+
+def run_scenario(scenario: Scenario | str | Path, progress: bool = False) -> RunResult:
+    """Run ``scenario`` (a :class:`Scenario`, a name or a path) in-process."""
+    sc = scenario if isinstance(scenario, Scenario) else load_scenario(scenario)
+    sim = Simulator(sc.case, events=sc.events)
+    return run_closed_loop(sim, build_entries(sc), sc.references, duration=sc.duration,
+                           decimation=sc.decimation, progress=progress,
+                           meta=dict(scenario=sc.name, scenario_file=sc.source_file))
