@@ -1,0 +1,26 @@
+# An event applied to the grid: requested through the apply-event service and
+# republished by the plant on /grid/events when it is executed.
+
+string FAULT="fault"
+string CLEAR="clear"
+string OPEN_LINE="open_line"
+string CLOSE_LINE="close_line"
+string LOAD_STEP="load_step"
+string LOAD_SHED="load_shed"
+string PM_STEP="pm_step"
+string VREF_STEP="vref_step"
+string DIVERGED="diverged"
+string OUT_OF_STEP="out_of_step"
+
+string kind                     # one of the constants above
+float64 time                    # s, simulated time at which to apply it; negative = now
+string target                   # bus, line or machine name
+float64 fraction                # 0..1, position of a fault along a line (0 = at a bus)
+float64 fault_r                 # pu, fault resistance
+float64 fault_x                 # pu, fault reactance
+bool open_line                  # clear: also open the faulted line
+float64 p                       # pu, active power (load step)
+float64 q                       # pu, reactive power (load step)
+float64 scale                   # factor (load shed: fraction of load kept)
+float64 value                   # new value (pm_step: pu, vref_step: pu)
+string detail                   # free text (e.g. why a run diverged)

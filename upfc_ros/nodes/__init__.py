@@ -1,0 +1,1 @@
+"""Thin rclpy nodes: each converts ROS messages to and from ``grid``/``control`` objects."""

@@ -1,0 +1,72 @@
+"""Helpers shared by the nodes: argument parsing before rclpy, guarded callbacks, spin."""
+from __future__ import annotations
+
+import argparse
+import functools
+import sys
+import traceback
+from typing import Callable, Sequence
+
+
+def parse_node_args(parser: argparse.ArgumentParser, argv: Sequence[str] | None = None):
+    """Parse the node's own options; return ``(options, ros_argv)``.
+
+    Runs before ``rclpy.init`` so that ``--help`` works without ROS. Everything from
+    ``--ros-args`` on is left for rclpy (remappings, ``-p name:=value``, ...).
+    """
+    argv = list(sys.argv if argv is None else argv)
+    prog, rest = argv[0], argv[1:]
+    if '--ros-args' in rest:
+        i = rest.index('--ros-args')
+        own, ros = rest[:i], rest[i:]
+    else:
+        own, ros = rest, []
+    parser.epilog = (parser.epilog + '\n\n' if parser.epilog else '') + (
+        'ROS arguments follow --ros-args, e.g. '
+        '--ros-args -r __ns:=/grid2 -r /grid/state:=/other/state -p use_sim_time:=true')
+    options = parser.parse_args(own)
+    return options, [prog] + ros
+
+
+def guarded(func: Callable) -> Callable:
+    """Wrap a callback so that an exception is logged and never reaches the executor."""
+    @functools.wraps(func)
+    def wrapper(self, *args, **kwargs):
+        try:
+            return func(self, *args, **kwargs)
+        except Exception:  # noqa: BLE001 - a callback must never kill the executor
+            self.callback_errors = getattr(self, 'callback_errors', 0) + 1
+            try:
+                self.get_logger().error(
+                    f'{func.__name__} failed:\n{traceback.format_exc()}')
+            except Exception:  # noqa: BLE001
+                traceback.print_exc()
+    return wrapper
+
+
+def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
+    """Init rclpy, build the node, spin until SIGINT/SIGTERM; return an exit status."""
+    import rclpy
+    from rclpy.executors import ExternalShutdownException
+    from rclpy.signals import SignalHandlerOptions
+
+    rclpy.init(args=list(ros_argv), signal_handler_options=SignalHandlerOptions.ALL)
+    node = None
+    status = 0
+    try:
+        node = make_node()
+        rclpy.spin(node)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except Exception:  # noqa: BLE001
+        if rclpy.ok():        # not a shutdown racing the executor: a real failure
+            traceback.print_exc()
+            status = 1
+    finally:
+        if node is not None:
+            try:
+                node.destroy_node()
+            except Exception:  # noqa: BLE001
+                pass
+        rclpy.try_shutdown()
+    return status
