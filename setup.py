@@ -14,7 +14,11 @@ package_name = 'upfc_ros'
 
 # Executables run with ``ros2 run upfc_ros <name>``. Register only those that exist.
 node_executables = [
-    'plant = upfc_ros.nodes.placeholder_plant:main',
+    'plant = upfc_ros.nodes.plant:main',
+    'ac_dc_regulator = upfc_ros.nodes.controller_node:ac_dc_regulator',
+    'lead_lag_damper = upfc_ros.nodes.controller_node:lead_lag_damper',
+    'backstepping_damper = upfc_ros.nodes.controller_node:backstepping_damper',
+    'parameter_estimator = upfc_ros.nodes.controller_node:parameter_estimator',
     'probe_controller = upfc_ros.nodes.probe_controller:main',
 ]
 

@@ -37,3 +37,4 @@ float64[] p_line                # pu, active flow through the series converter a
 float64[] q_line                # pu, reactive flow through the series converter at the receiving end
 
 string[] active_faults          # names of the faults in effect at this step
+string[] open_branches          # lines and transformers out of service (breaker status)

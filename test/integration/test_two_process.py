@@ -1,7 +1,8 @@
 """The plant and a controller as two real ``ros2 run`` processes exchanging custom messages.
 
-The (placeholder) plant publishes /grid/state every DECIMATION steps; the probe
-controller answers each state with m_sr = 1e-4 * (step % 1000) and answers_step = step.
+The plant (two_machine, real time, holding a silent owner's channel for the whole
+test) publishes /grid/state every DECIMATION steps; the probe
+controller answers each state with m_sr = SCALE * (step % 1000) and answers_step = step.
 Checked: field values and step numbers of both messages, that the plant applies the
 value commanded for the step it answered, and that the plant keeps running when the
 controller is SIGKILLed and takes commands again from a restarted one.
@@ -16,8 +17,11 @@ DECIMATION = 10
 DT = 1e-3
 
 
+SCALE = 1e-6  # m_sr up to 1e-3: a gentle series injection the undamped grid rides out
+
+
 def probe_value(step):
-    return 1e-4 * (step % 1000)
+    return SCALE * (step % 1000)
 
 
 class Recorder:
@@ -39,9 +43,10 @@ def check_states(states):
         assert s.step % DECIMATION == 0
         assert s.sim_time == pytest.approx(s.step * DT, abs=1e-12)
         assert s.stamp.sec + s.stamp.nanosec * 1e-9 == pytest.approx(s.sim_time, abs=1e-9)
-        assert list(s.upfc_names) == ['upfc1']
+        assert list(s.upfc_names) == ['UPFC1']
+        assert list(s.machine_names) == ['G1', 'G2'] and list(s.bus_names) == ['B3', 'B4']
         assert len(s.m_sr) == len(s.vdc) == len(s.p_line) == 1
-        assert list(s.vdc) == [1.0]
+        assert s.vdc[0] == pytest.approx(10.0, abs=0.5)
 
 
 def check_commands(commands, state_steps, source='probe_controller'):
@@ -52,7 +57,7 @@ def check_commands(commands, state_steps, source='probe_controller'):
         assert c.answers_step in state_steps, f'command answers step {c.answers_step}, never published'
         assert len(c.devices) == 1
         d = c.devices[0]
-        assert d.device == 'upfc1'
+        assert d.device == 'UPFC1'
         assert d.channel_mask == DeviceCommand.M_SR
         assert d.m_sr == pytest.approx(probe_value(c.answers_step), abs=1e-15)
         assert d.m_sh == 0.0 and d.phi_sr == 0.0
@@ -102,11 +107,11 @@ def check_applied(states, commands, silent=None, resume=None, max_lag_steps=200)
 
 def test_plant_and_controller_exchange_and_survive_controller_kill(ros_procs, ros_node):
     rec = Recorder(ros_node)
-    plant = ros_procs.start('plant', '--decimation', str(DECIMATION))
+    plant = ros_procs.start('plant', '--decimation', str(DECIMATION), '--hold-time', '1000')
     alive = lambda: ros_procs.check_alive(plant)  # noqa: E731
     ros_node.wait_matched(rec.state_sub, timeout=30, procs=alive)
 
-    controller = ros_procs.start('probe_controller')
+    controller = ros_procs.start('probe_controller', '--device', 'UPFC1', '--scale', str(SCALE))
     ros_node.wait_matched(rec.command_sub, timeout=30,
                           procs=lambda: ros_procs.check_alive(plant, controller))
     # The plant shows a commanded value once it has applied one.
@@ -141,7 +146,7 @@ def test_plant_and_controller_exchange_and_survive_controller_kill(ros_procs, ro
     check_states(rec.states)
 
     # Restart it: commands resume and answer the new steps.
-    controller2 = ros_procs.start('probe_controller')
+    controller2 = ros_procs.start('probe_controller', '--device', 'UPFC1', '--scale', str(SCALE))
     restart_step = rec.states[-1].step
     ros_node.spin_until(lambda: any(c.answers_step > restart_step for c in rec.commands[n_cmd:])
                         and rec.states[-1].m_sr[0] != held, 30,
@@ -169,7 +174,7 @@ def test_plant_rejects_bad_commands(ros_procs, ros_node):
     rec = Recorder(ros_node)
     pub = ros_node.node.create_publisher(
         UpfcCommand, '/upfc/command', QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE))
-    plant = ros_procs.start('plant', '--decimation', str(DECIMATION))
+    plant = ros_procs.start('plant', '--decimation', str(DECIMATION), '--hold-time', '1000')
     alive = lambda: ros_procs.check_alive(plant)  # noqa: E731
     ros_node.wait_matched(rec.state_sub, timeout=30, procs=alive)
     ros_node.wait_matched(pub, timeout=30, procs=alive)
@@ -180,9 +185,9 @@ def test_plant_rejects_bad_commands(ros_procs, ros_node):
         pub.publish(c)
 
     ros_node.spin_until(lambda: rec.states, 20, 'a state', alive)
-    for device, value in (('upfc1', math.nan), ('upfc1', 5.0), ('nope', 0.5), ('upfc1', -0.1)):
+    for device, value in (('UPFC1', math.nan), ('UPFC1', 5.0), ('nope', 0.5), ('UPFC1', -0.1)):
         send(device, value)
-    send('upfc1', 0.25)          # a valid one last: it must be applied
+    send('UPFC1', 0.25)          # a valid one last: it must be applied
     ros_node.spin_until(lambda: rec.states[-1].m_sr[0] == 0.25, 20, 'the valid command', alive)
     assert all(s.m_sr[0] in (0.0, 0.25) for s in rec.states)
     ros_node.spin_until(lambda: "rejected command from 'test'" in ros_procs.log(plant), 10,

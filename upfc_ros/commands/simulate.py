@@ -33,9 +33,12 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from ..grid import CaseError, Simulator
-    from ..control.loop import run_closed_loop
+    from ..grid import CaseError
     from ..scenario import load_scenario
+
+    from dataclasses import replace
+
+    from ..control.registry import run_scenario
 
     runs = []
     for name in args.scenarios:
@@ -44,16 +47,10 @@ def run(args: argparse.Namespace) -> int:
         except CaseError as exc:
             print(f"upfc-ros simulate: {exc}", file=sys.stderr)
             return 2
-        duration = args.duration or sc.duration
+        sc = replace(sc, duration=args.duration or sc.duration,
+                     controllers=() if args.frozen else sc.controllers)
         t0 = time.perf_counter()
-        if sc.controllers and not args.frozen:
-            from ..control.registry import run_scenario
-            res = run_scenario(sc, duration=duration, progress=not args.no_progress)
-        else:
-            sim = Simulator(sc.case, events=sc.events)
-            res = run_closed_loop(sim, [], sc.references, duration=duration,
-                                  decimation=sc.decimation, progress=not args.no_progress,
-                                  meta={"scenario": sc.name})
+        res = run_scenario(sc, progress=not args.no_progress)
         wall = time.perf_counter() - t0
         tr = res.trajectory
         path = tr.save(Path(args.out) / f"{sc.name}.npz")

@@ -48,6 +48,7 @@ def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
     """Init rclpy, build the node, spin until SIGINT/SIGTERM; return an exit status."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
+    from rclpy.experimental import EventsExecutor
     from rclpy.signals import SignalHandlerOptions
 
     rclpy.init(args=list(ros_argv), signal_handler_options=SignalHandlerOptions.ALL)
@@ -55,7 +56,14 @@ def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
     status = 0
     try:
         node = make_node()
-        rclpy.spin(node)
+        # The EventsExecutor halves the DDS round trip (DESIGN.md: 0.22 vs 0.35 ms) but
+        # hangs if a callback raises: every callback of our nodes is @guarded.
+        # Its spin() also does not return when a signal shuts the context down, so spin
+        # in short slices and look.
+        executor = EventsExecutor()
+        executor.add_node(node)
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=0.05)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception:  # noqa: BLE001

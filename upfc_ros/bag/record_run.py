@@ -1,0 +1,146 @@
+"""Record one lockstep run of a scenario as ROS 2 processes: recorder, plant, controllers.
+
+Used by ``scripts/make_bags.sh`` (the example bags), the integration tests and the
+recorder benchmark, until ``upfc-ros launch SCENARIO --record BAG`` does the same.
+
+Order matters for a bag that starts at step 0: the recorder starts first (it
+subscribes to the graph's topics at once), then the plant in lockstep mode with
+``--expect`` naming every controller, so that step 0 waits (re-publishing its state)
+until the controllers have joined; by then the recorder has matched the plant's
+publishers too (the controllers start only once the recorder has logged the plant's
+``/grid/state`` publisher). A scenario without controllers gets a ``parameter_estimator`` node
+(it sets no channel, so the trajectory is unchanged) as the participant step 0 waits
+for. ``--wait-estimate`` is not passed to the backstepping damper: with a decimation
+above 1 the estimate answering the previous plant step never comes, and the damper
+would wait 0.5 s at every state. The processes run as ``python -m upfc_ros.nodes.<module>``, each in its own
+process group, with their output in ``<logdir>/<name>.log``.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+MODULES = {
+    "plant": "upfc_ros.nodes.plant",
+    "recorder": "upfc_ros.nodes.recorder",
+    "replay": "upfc_ros.nodes.replay",
+    "ac_dc_regulator": "upfc_ros.nodes.controller_node",
+    "lead_lag_damper": "upfc_ros.nodes.controller_node",
+    "backstepping_damper": "upfc_ros.nodes.controller_node",
+    "parameter_estimator": "upfc_ros.nodes.controller_node",
+}
+
+
+def node_command(exe: str, *args: str) -> list[str]:
+    """The command line of ``upfc_ros``'s executable ``exe`` with ``args``."""
+    module = MODULES[exe]
+    extra = [exe] if module == "upfc_ros.nodes.controller_node" else []
+    return [sys.executable, "-m", module, *extra, *args]
+
+
+@dataclass
+class Processes:
+    """Node processes of one run, each in its own process group."""
+
+    logdir: Path
+    procs: dict[str, subprocess.Popen] = field(default_factory=dict)
+
+    def start(self, name: str, exe: str, *args: str) -> subprocess.Popen:
+        self.logdir.mkdir(parents=True, exist_ok=True)
+        with open(self.logdir / f"{name}.log", "w") as log:
+            p = subprocess.Popen(node_command(exe, *args), stdout=log, stderr=subprocess.STDOUT,
+                                 start_new_session=True)
+        self.procs[name] = p
+        return p
+
+    def log(self, name: str) -> str:
+        return (self.logdir / f"{name}.log").read_text(errors="replace")
+
+    def signal(self, name: str, sig: int = signal.SIGINT, timeout: float = 15.0) -> int:
+        """Send ``sig`` to ``name``'s process group, wait; SIGKILL after ``timeout`` s."""
+        p = self.procs[name]
+        if p.poll() is None:
+            try:
+                os.killpg(p.pid, sig)
+            except ProcessLookupError:
+                pass
+            try:
+                p.wait(timeout)
+            except subprocess.TimeoutExpired:
+                os.killpg(p.pid, signal.SIGKILL)
+                p.wait()
+        return p.returncode
+
+    def stop_all(self) -> None:
+        for name in list(self.procs):
+            self.signal(name, signal.SIGINT, timeout=5.0)
+
+
+def wait_for_log(procs: Processes, name: str, text: str, timeout: float) -> None:
+    """Wait until ``text`` appears in ``name``'s log; raise with the log if it does not."""
+    deadline = time.monotonic() + timeout
+    while text not in procs.log(name):
+        if procs.procs[name].poll() is not None or time.monotonic() > deadline:
+            raise RuntimeError(f"{name} did not log {text!r} within {timeout:g} s "
+                               f"(exit {procs.procs[name].poll()}):\n{procs.log(name)[-3000:]}")
+        time.sleep(0.05)
+
+
+def start_scenario(procs: Processes, scenario: str, duration: float, decimation: int,
+                   trajectory_out: str = "") -> list[str]:
+    """Start the plant (lockstep) and the scenario's controllers; return the controller names."""
+    from upfc_ros.scenario import load_scenario
+
+    sc = load_scenario(scenario)
+    ctrls = [(c.type, c.name) for c in sc.controllers]
+    extra_est = not ctrls
+    if extra_est:
+        ctrls = [("parameter_estimator", "observer")]
+    plant_args = ["--scenario", scenario, "--mode", "lockstep", "--duration", str(duration),
+                  "--decimation", str(decimation), "--expect", ",".join(n for _, n in ctrls)]
+    if trajectory_out:
+        plant_args += ["--trajectory-out", trajectory_out]
+    procs.start("plant", "plant", *plant_args)
+    if "recorder" in procs.procs:
+        wait_for_log(procs, "recorder", "/grid/state (upfc_ros_msgs/msg/GridState): 1 publisher", 60.0)
+    for typ, name in ctrls:
+        if extra_est:
+            procs.start(name, typ, "--case", sc.case.name, "--name", name)
+        else:
+            procs.start(name, typ, "--scenario", scenario, "--controller", name)
+    return [n for _, n in ctrls]
+
+
+def record_scenario(scenario: str, bagdir: Path, duration: float, decimation: int = 10,
+                    logdir: Path | None = None, recorder_args: tuple[str, ...] = (),
+                    trajectory_out: str = "", timeout: float = 300.0) -> Processes:
+    """Record ``scenario`` run in lockstep for ``duration`` s into ``bagdir``; return the
+    (stopped) processes, whose logs stay in ``logdir``."""
+    bagdir = Path(bagdir)
+    procs = Processes(Path(logdir) if logdir else bagdir.parent / f"{bagdir.name}_logs")
+    try:
+        procs.start("recorder", "recorder", "--output", str(bagdir), *recorder_args)
+        wait_for_log(procs, "recorder", "recording into", 30.0)
+        names = start_scenario(procs, scenario, duration, decimation, trajectory_out)
+        deadline = time.monotonic() + timeout
+        while procs.procs["plant"].poll() is None:
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"plant still running after {timeout:g} s:\n{procs.log('plant')[-3000:]}")
+            time.sleep(0.1)
+        if procs.procs["plant"].returncode != 0:
+            raise RuntimeError(f"plant exited with {procs.procs['plant'].returncode}:\n{procs.log('plant')[-3000:]}")
+        time.sleep(0.5)  # the last messages in flight reach the recorder
+        for n in names:
+            procs.signal(n)
+        code = procs.signal("recorder", signal.SIGINT)
+        if code != 0:
+            raise RuntimeError(f"recorder exited with {code}:\n{procs.log('recorder')[-3000:]}")
+    finally:
+        procs.stop_all()
+    return procs

@@ -1,0 +1,147 @@
+"""``upfc-ros launch SCENARIO``: the scenario as a live ROS 2 graph of processes.
+
+Starts (each with ``ros2 run upfc_ros ...``, in its own process group, output in a log
+file) the recorder when ``--record`` is given, one process per controller entry of the
+scenario, and the plant with the scenario's case and events. The plant's step 0 waits
+until every controller has answered and every process subscribes to ``/grid/state``,
+so nothing published is missed. Controllers activate at their scenario start times
+(sim time) inside their nodes, so swaps happen at exact steps. The command supervises
+the processes (a controller that dies is reported, the plant goes on), stops all of
+them on Ctrl-C or when the plant reaches the scenario's duration, and prints the same
+summary as ``upfc-ros simulate`` from the plant's own record of what it published.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "launch", help="run a scenario as ROS 2 processes (plant, controllers, recorder)",
+        description="Run a scenario (name in config/scenarios or a path) as a live ROS 2 graph: the "
+                    "plant, one process per controller, and optionally the recorder; stop them all "
+                    "at the end or on Ctrl-C and print a summary.")
+    p.add_argument("scenario", nargs="?", default=None, metavar="SCENARIO",
+                   help="scenario (default: the project's default scenario)")
+    p.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep",
+                   help="plant mode (default lockstep: deterministic, as fast as the graph allows)")
+    p.add_argument("--duration", type=float, help="override the scenario duration (s of sim time)")
+    p.add_argument("--decimation", type=int, default=1, help="plant publishes /grid/state every N steps (default 1)")
+    p.add_argument("--record", metavar="BAG", help="record the run into this rosbag2 directory (MCAP)")
+    p.add_argument("--out", default="out", help="directory for the plant's trajectory .npz (default out)")
+    p.add_argument("--plot", metavar="PNG", help="draw the run into this PNG")
+    p.add_argument("--timeout", type=float, default=600.0, help="give up after this many wall s (default 600)")
+    p.set_defaults(func=run)
+
+
+def ros2_run(exe: str) -> list[str]:
+    """How to start ``upfc_ros``'s executable: ``ros2 run`` (ros2cli or our launcher)."""
+    ros2 = shutil.which("ros2")
+    if ros2 is None:
+        raise SystemExit("upfc-ros launch: no `ros2` on PATH; run `. .venv/bin/activate` (make setup installs it)")
+    return [ros2, "run", "upfc_ros", exe]
+
+
+def _start(cmd: list[str], log_path: Path) -> subprocess.Popen:
+    log = open(log_path, "w")
+    return subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
+
+
+def stop(procs: list[subprocess.Popen], timeout: float = 10.0) -> None:
+    """SIGINT every process group, then SIGKILL what is still alive after ``timeout``."""
+    for p in procs:
+        if p.poll() is None:
+            try:
+                os.killpg(p.pid, signal.SIGINT)
+            except ProcessLookupError:
+                pass
+    deadline = time.monotonic() + timeout
+    for p in procs:
+        try:
+            p.wait(max(0.1, deadline - time.monotonic()))
+        except subprocess.TimeoutExpired:
+            os.killpg(p.pid, signal.SIGKILL)
+            p.wait()
+
+
+def run(args: argparse.Namespace) -> int:
+    from ..grid import CaseError
+    from ..grid.trajectory import Trajectory
+    from ..scenario import DEFAULT_SCENARIO, load_scenario
+    from .simulate import summary
+
+    name = args.scenario or DEFAULT_SCENARIO
+    try:
+        sc = load_scenario(name)
+    except CaseError as exc:
+        print(f"upfc-ros launch: {exc}", file=sys.stderr)
+        return 2
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    logdir = Path(tempfile.mkdtemp(prefix=f"upfc-ros-{sc.name}-"))
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    traj_path = out / f"{sc.name}.{args.mode}.npz"
+    traj_path.unlink(missing_ok=True)
+    duration = args.duration or sc.duration
+    has_estimator = any(c.type == "parameter_estimator" for c in sc.controllers)
+    procs: dict[str, subprocess.Popen] = {}
+    listeners = 0
+    print(f"upfc-ros launch: {sc.name} ({sc.case.name}), {duration:g} s of sim time, mode {args.mode}, "
+          f"{len(sc.controllers)} controller(s); logs in {logdir}", flush=True)
+    if args.record:
+        procs["recorder"] = _start(ros2_run("recorder") + ["--output", args.record], logdir / "recorder.log")
+        listeners += 1
+    for c in sc.controllers:
+        cmd = ros2_run(c.type) + ["--scenario", sc.source_file, "--controller", c.name]
+        if has_estimator and c.type != "parameter_estimator":
+            cmd.append("--wait-estimate")
+        procs[c.name] = _start(cmd, logdir / f"{c.name}.log")
+        listeners += 1
+    expect = ",".join(c.name for c in sc.controllers)
+    plant_cmd = ros2_run("plant") + [
+        "--scenario", sc.source_file, "--mode", args.mode, "--duration", str(duration),
+        "--decimation", str(args.decimation), "--trajectory-out", str(traj_path),
+        "--min-subscribers", str(listeners)] + (["--expect", expect] if expect else [])
+    t0 = time.monotonic()
+    procs["plant"] = _start(plant_cmd, logdir / "plant.log")
+    status = 0
+    reported: set[str] = set()
+    try:
+        while procs["plant"].poll() is None:
+            if time.monotonic() - t0 > args.timeout:
+                print(f"upfc-ros launch: timeout after {args.timeout:g} s", file=sys.stderr)
+                status = 1
+                break
+            for n, p in procs.items():
+                if n != "plant" and p.poll() is not None and n not in reported:
+                    reported.add(n)
+                    print(f"  {n} exited with status {p.returncode} (see {logdir / (n + '.log')}); "
+                          "the plant goes on", flush=True)
+            time.sleep(0.2)
+    except KeyboardInterrupt:
+        print("upfc-ros launch: interrupted, stopping the graph", flush=True)
+        status = 130
+    wall = time.monotonic() - t0
+    stop(list(procs.values()))
+    if procs["plant"].returncode not in (0, None) and status == 0:
+        status = 1
+    if not traj_path.exists():
+        print(f"upfc-ros launch: the plant wrote no trajectory; plant log:\n"
+              + (logdir / "plant.log").read_text()[-3000:], file=sys.stderr)
+        return status or 1
+    tr = Trajectory.load(traj_path)
+    print(summary(sc.name, tr, wall, diverged=any(e["kind"] == "diverged" for e in tr.events)))
+    print(f"  plant trajectory: {traj_path}" + (f"; bag: {args.record}" if args.record else ""))
+    if args.plot:
+        from ..plots import plot_runs
+        print(f"  plot: {plot_runs([(sc.name, tr)], args.plot)}")
+    return status

@@ -1,0 +1,226 @@
+"""The controller nodes: ``ac_dc_regulator``, ``lead_lag_damper``,
+``backstepping_damper`` and ``parameter_estimator``.
+
+Each wraps the same controller class the in-process runs use, built by
+:func:`upfc_ros.control.registry.make_controller` from a scenario entry
+(``--scenario S --controller NAME``) or from options (``--case``, ``--preset``, ...).
+It subscribes ``/grid/state`` and answers *every* state with one ``UpfcCommand``
+answering that step: the controller's channel values when it is active and due, an
+empty command otherwise (so the lockstep plant knows it is alive). It starts
+bumplessly at ``start_time`` (sim s, from the message stamps) by ``reset`` from the
+applied command in the state, stops answering with values after ``stop_time``.
+
+Estimates travel on ``/upfc/estimate``; references on ``/upfc/reference``. A damper
+applies the estimate that answered step ``k`` just before it processes state
+``k + 1`` (the order of :mod:`upfc_ros.control.loop`); with ``--wait-estimate`` it
+waits for that estimate once it has seen one (exact lockstep equivalence).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+
+from upfc_ros.nodes._common import guarded, parse_node_args, spin_node
+
+TYPES = ("ac_dc_regulator", "lead_lag_damper", "backstepping_damper", "parameter_estimator")
+
+
+def build_parser(kind: str) -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog=kind,
+        description=f"The {kind} controller node: subscribes /grid/state, answers every state with "
+                    "an upfc_ros_msgs/UpfcCommand on /upfc/command (empty when not active or not due), "
+                    "starts bumplessly from the applied command. Options set the defaults of the ROS "
+                    "parameters of the same name (underscores).")
+    p.add_argument("--scenario", default="", help="take the case and this controller's entry from a scenario")
+    p.add_argument("--controller", default="", help="name of the controller entry in --scenario")
+    p.add_argument("--case", default="two_machine", help="case (without --scenario; default two_machine)")
+    p.add_argument("--name", default=kind, help=f"controller/source name (default {kind})")
+    p.add_argument("--preset", default="", help="preset name in config/presets/<type>/ (default: the case's)")
+    p.add_argument("--device", default="", help="UPFC it commands (default: the case's first)")
+    p.add_argument("--machine", default="", help="machine it damps or estimates (default: the case's first)")
+    p.add_argument("--sample-period", type=float, default=0.0, help="s (default: the preset's, else 1 ms)")
+    p.add_argument("--start-time", type=float, default=math.nan,
+                   help="sim s at which it activates (default: the scenario entry's, else at once)")
+    p.add_argument("--stop-time", type=float, default=math.inf, help="sim s after which it stops (default never)")
+    p.add_argument("--wait-estimate", action="store_true",
+                   help="wait for the estimate answering the previous step (lockstep exactness)")
+    return p
+
+
+def _spec(kind: str, o: argparse.Namespace):
+    """The case and the ControllerSpec the options describe."""
+    from dataclasses import replace
+
+    from upfc_ros.grid import CaseError, load_case
+    from upfc_ros.scenario import ControllerSpec, load_scenario
+
+    if o.scenario:
+        sc = load_scenario(o.scenario)
+        name = o.controller or o.name
+        specs = [c for c in sc.controllers if c.name == name and c.type == kind]
+        if not specs:
+            known = ", ".join(f"{c.name} ({c.type})" for c in sc.controllers)
+            raise CaseError(sc.source_file, "controllers",
+                            f"no {kind} entry named {name!r}; entries: {known or 'none'}")
+        spec, case = specs[0], sc.case
+    else:
+        case = load_case(o.case)
+        spec = ControllerSpec(type=kind, name=o.name)
+    changes = {k: v for k, v in (("preset", o.preset), ("device", o.device), ("machine", o.machine)) if v}
+    if not math.isnan(o.start_time):
+        changes["start"] = o.start_time
+    if math.isfinite(o.stop_time):
+        changes["stop"] = o.stop_time
+    if o.sample_period > 0:
+        changes["params"] = {**spec.params, "sample_period": o.sample_period}
+    return case, replace(spec, **changes)
+
+
+def make_node(kind: str, o: argparse.Namespace):
+    from rclpy.node import Node
+    from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+    from upfc_ros_msgs.msg import GridState, ParameterEstimate, RegulatorReference, UpfcCommand
+
+    from upfc_ros.control.base import Estimate
+    from upfc_ros.control.registry import make_controller
+    from upfc_ros.nodes import convert
+
+    case, spec = _spec(kind, o)
+    controller = make_controller(spec, case)
+
+    class ControllerNode(Node):
+        """Thin wrapper: messages in, the controller's update, messages out."""
+
+        def __init__(self) -> None:
+            super().__init__(spec.name.replace("-", "_"))
+            self.ctrl = controller
+            self.start_time, self.stop_time = spec.start, spec.stop
+            self.wait_estimate = bool(o.wait_estimate)
+            self.period = 1
+            self.active = False
+            self.start_step = -1
+            self.last_step = -1
+            self.early_estimates: list[tuple[int, Estimate]] = []
+            self.last_estimate_step = -1
+            self.pending = []  # states waiting for the previous step's estimate
+            self.pending_since = 0.0
+            rel = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+            self.cmd_pub = self.create_publisher(UpfcCommand, "/upfc/command", rel)
+            self.est_pub = self.create_publisher(ParameterEstimate, "/upfc/estimate", rel)
+            self.create_subscription(GridState, "/grid/state", self.on_state, rel)
+            self.create_subscription(ParameterEstimate, "/upfc/estimate", self.on_estimate, rel)
+            self.create_subscription(RegulatorReference, "/upfc/reference", self.on_reference, rel)
+            self.create_timer(0.05, self.on_watchdog)
+            self._Estimate, self._PE = Estimate, ParameterEstimate
+            self.get_logger().info(
+                f"{kind} {spec.name!r} up on case {case.name}: channels "
+                f"{[f'{d}.{c}' for d, c in self.ctrl.channels] or 'none'}, period "
+                f"{self.ctrl.sample_period * 1e3:g} ms, start at {spec.start:g} s")
+
+        @guarded
+        def on_estimate(self, msg) -> None:
+            if msg.source == spec.name:
+                return
+            est = self._Estimate(machine=msg.machine, psi2_hat=msg.psi2_hat,
+                                 damping_d=msg.damping_d, excitation=msg.excitation)
+            step = int(msg.answers_step)
+            if step <= self.last_step:
+                self.ctrl.on_estimate(est)  # it answers a step already processed: for the next
+                self.last_estimate_step = max(self.last_estimate_step, step)
+            else:
+                self.early_estimates.append((step, est))
+            self._drain()
+
+        @guarded
+        def on_reference(self, msg) -> None:
+            if msg.device and self.ctrl.channels and msg.device not in {d for d, _ in self.ctrl.channels}:
+                return
+            refs = {k: v for k, v in (("v_bus_ref", msg.v_bus_ref), ("vdc_ref", msg.vdc_ref)) if math.isfinite(v)}
+            if refs:
+                self.ctrl.set_reference(**refs)
+
+        @guarded
+        def on_state(self, msg) -> None:
+            if int(msg.step) <= self.last_step and not self.pending:
+                return  # a re-published state already answered
+            self.pending.append(msg)
+            if len(self.pending) == 1:
+                self.pending_since = time.monotonic()
+            self._drain()
+
+        @guarded
+        def on_watchdog(self) -> None:
+            if self.pending and time.monotonic() - self.pending_since > 0.5:
+                self.get_logger().warning("estimate for the previous step missing after 0.5 s; going on")
+                self.last_estimate_step = int(self.pending[0].step) - 1
+                self._drain()
+
+        def _drain(self) -> None:
+            while self.pending:
+                msg = self.pending[0]
+                k = int(msg.step)
+                for item in sorted((e for e in self.early_estimates if e[0] < k), key=lambda e: e[0]):
+                    self.ctrl.on_estimate(item[1])
+                    self.last_estimate_step = max(self.last_estimate_step, item[0])
+                self.early_estimates = [e for e in self.early_estimates if e[0] >= k]
+                if self.wait_estimate and self.last_estimate_step >= 0 and self.last_estimate_step < k - 1:
+                    return  # the estimate answering k-1 is still on its way
+                self.pending.pop(0)
+                self.pending_since = time.monotonic()
+                if k > self.last_step:
+                    self._answer(msg, k)
+
+        def _answer(self, msg, k: int) -> None:
+            self.last_step = k
+            snap = convert.msg_to_snapshot(msg)
+            t = snap.t
+            dt_eps = 1e-9
+            update = {}
+            if self.active and t >= self.stop_time - dt_eps:
+                self.active = False
+                self.start_time = math.inf
+            if not self.active and t >= self.start_time - dt_eps:
+                self.ctrl.reset(snap.command, snap)
+                self.active, self.start_step = True, k
+                dt = float(msg.sim_time) / k if k else case.dt
+                self.period = max(1, int(round(self.ctrl.sample_period / dt)))
+            if self.active and (k - self.start_step) % self.period == 0:
+                update = self.ctrl.update(t, snap)
+                est = self.ctrl.estimate()
+                if est is not None:
+                    pe = self._PE(answers_step=k, machine=est.machine, psi2_hat=est.psi2_hat,
+                                  damping_d=est.damping_d, excitation=est.excitation, source=spec.name)
+                    pe.stamp = convert.stamp(t)
+                    self.est_pub.publish(pe)
+            self.cmd_pub.publish(convert.update_to_msg(update, spec.name, k, t))
+
+    return ControllerNode()
+
+
+def _main(kind: str, argv=None) -> int:
+    options, ros_argv = parse_node_args(build_parser(kind), argv)
+    return spin_node(lambda: make_node(kind, options), ros_argv)
+
+
+def ac_dc_regulator(argv=None) -> int:
+    return _main("ac_dc_regulator", argv)
+
+
+def lead_lag_damper(argv=None) -> int:
+    return _main("lead_lag_damper", argv)
+
+
+def backstepping_damper(argv=None) -> int:
+    return _main("backstepping_damper", argv)
+
+
+def parameter_estimator(argv=None) -> int:
+    return _main("parameter_estimator", argv)
+
+
+if __name__ == "__main__":
+    sys.exit(_main(sys.argv[1], sys.argv[1:]))

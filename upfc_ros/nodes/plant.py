@@ -1,0 +1,375 @@
+"""The plant node (``ros2 run upfc_ros plant``): the grid core on DDS.
+
+It owns a :class:`~upfc_ros.grid.simulator.Simulator` and a
+:class:`~upfc_ros.nodes.plant_core.ChannelArbiter`, steps at ``dt`` in a thread of its
+own and talks to the graph:
+
+=========================  ===============================  =================================
+topic / service            type                             what
+=========================  ===============================  =================================
+``/clock``                 rosgraph_msgs/Clock              simulated time, every step
+``/grid/state``            upfc_ros_msgs/GridState          snapshot every ``decimation`` steps
+``/upfc/command``          upfc_ros_msgs/UpfcCommand        controllers' channel values (in)
+``/grid/events``           upfc_ros_msgs/GridEvent          events to execute (in)
+``/grid/apply_event``      upfc_ros_msgs/srv/ApplyEvent     the same, with an answer
+``/grid/executed_events``  upfc_ros_msgs/GridEvent          every executed or reported event
+``/grid/diagnostics``      upfc_ros_msgs/PlantDiagnostics   about 1 Hz: RTF, overruns, owners...
+=========================  ===============================  =================================
+
+Modes:
+
+* ``realtime``: one step per ``dt`` of wall time on an absolute schedule
+  ``t0 + k*dt`` (no drift): a late step is followed at once by the next (catch-up)
+  and counted as an overrun; more than ``max_lag`` behind, the schedule is re-anchored.
+  The latest accepted value of each channel is applied.
+* ``lockstep``: after publishing the state of step ``k`` the plant waits until every
+  joined controller has answered ``k`` (a controller that is not due answers with an
+  empty command), then applies the merged command and integrates. The per-step order is
+  that of :mod:`upfc_ros.control.loop`, so the trajectory equals the in-process run of
+  the same scenario. A controller silent for ``lockstep_timeout`` s of wall time is
+  dropped and its channels fail safe. With ``expect`` set, step 0 waits (re-publishing
+  its state) until those controllers have joined.
+"""
+
+from __future__ import annotations
+
+import argparse
+import collections
+import math
+import sys
+import threading
+import time
+
+import numpy as np
+
+from upfc_ros.nodes._common import guarded, parse_node_args, spin_node
+
+NODE_NAME = "plant"
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(
+        prog="plant",
+        description="The upfc_ros plant: integrates a case (or a scenario's case and events) "
+                    "at dt with RK4, publishes /clock and /grid/state, applies UPFC commands from "
+                    "/upfc/command with per-channel ownership, executes events from /grid/events "
+                    "and /grid/apply_event. Options set the defaults of the ROS parameters of the "
+                    "same name (underscores), e.g. --ros-args -p mode:=lockstep.")
+    p.add_argument("--case", default="two_machine", help="case name or YAML path (default two_machine)")
+    p.add_argument("--scenario", default="", help="scenario name or path: its case and events (overrides --case)")
+    p.add_argument("--mode", choices=("realtime", "lockstep"), default="realtime",
+                   help="realtime: 1 step per dt of wall time; lockstep: wait for every controller")
+    p.add_argument("--decimation", type=int, default=1, help="publish /grid/state every N steps (default 1)")
+    p.add_argument("--hold-time", type=float, default=0.1,
+                   help="s of sim time a silent owner's channel holds before failing safe (default 0.1)")
+    p.add_argument("--lockstep-timeout", type=float, default=1.0,
+                   help="wall s a lockstep controller may be silent before it is dropped (default 1.0)")
+    p.add_argument("--startup-timeout", type=float, default=60.0,
+                   help="wall s step 0 waits for the --expect controllers (default 60)")
+    p.add_argument("--expect", default="", help="comma-separated controller names step 0 waits for (lockstep)")
+    p.add_argument("--min-subscribers", type=int, default=0,
+                   help="before step 1, wait until /grid/state has this many subscribers (default 0)")
+    p.add_argument("--duration", type=float, default=0.0, help="stop after this many s of sim time (0: run until stopped)")
+    p.add_argument("--max-age-steps", type=int, default=1000,
+                   help="reject commands answering a step older than this (default 1000)")
+    p.add_argument("--max-lag", type=float, default=0.1,
+                   help="realtime: re-anchor the schedule when this many s behind (default 0.1)")
+    p.add_argument("--trajectory-out", default="", help="write the published snapshots to this .npz at the end")
+    p.add_argument("--no-clock", action="store_true", help="do not publish /clock")
+    return p
+
+
+def make_node(o: argparse.Namespace):
+    from rclpy.node import Node
+    from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+    from rosgraph_msgs.msg import Clock
+    from upfc_ros_msgs.msg import GridEvent, GridState, PlantDiagnostics, UpfcCommand
+    from upfc_ros_msgs.srv import ApplyEvent
+
+    from upfc_ros.grid import CaseError, Diverged, Simulator, load_case, parse_event
+    from upfc_ros.grid.events import Event
+    from upfc_ros.grid.trajectory import Trajectory
+    from upfc_ros.nodes import convert
+    from upfc_ros.nodes.plant_core import ChannelArbiter
+    from upfc_ros.scenario import load_scenario
+
+    class Plant(Node):
+        """The plant node; see the module docstring."""
+
+        def __init__(self) -> None:
+            super().__init__(NODE_NAME)
+            par = lambda name, default: self.declare_parameter(name, default).value  # noqa: E731
+            self.mode = str(par("mode", o.mode))
+            if self.mode not in ("realtime", "lockstep"):
+                raise ValueError(f"parameter mode must be realtime or lockstep, not {self.mode!r}")
+            scenario = str(par("scenario", o.scenario))
+            case_name = str(par("case", o.case))
+            self.decimation = int(par("decimation", o.decimation))
+            self.hold_time = float(par("hold_time", o.hold_time))
+            self.timeout = float(par("lockstep_timeout", o.lockstep_timeout))
+            self.startup_timeout = float(par("startup_timeout", o.startup_timeout))
+            self.expect = {s for s in str(par("expect", o.expect)).split(",") if s}
+            self.min_subscribers = int(par("min_subscribers", o.min_subscribers))
+            self.duration = float(par("duration", o.duration))
+            self.max_lag = float(par("max_lag", o.max_lag))
+            self.traj_out = str(par("trajectory_out", o.trajectory_out))
+            self.publish_clock = not bool(par("no_clock", o.no_clock))
+            if self.decimation < 1:
+                raise ValueError("parameter decimation must be >= 1")
+            if scenario:
+                sc = load_scenario(scenario)
+                self.sim = Simulator(sc.case, events=sc.events)
+                self.label = f"scenario {sc.name}"
+            else:
+                self.sim = Simulator(load_case(case_name))
+                self.label = f"case {self.sim.case.name}"
+            c = self.sim.case
+            self.arb = ChannelArbiter(c, self.sim.cmd0, self.sim.dt, self.hold_time,
+                                      int(par("max_age_steps", o.max_age_steps)))
+            self.names = ({b.name for b in c.buses}, {b.name for b in c.branches}, set(self.sim.machine_names))
+            rel = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+            self.clock_pub = self.create_publisher(Clock, "/clock", QoSProfile(depth=10))
+            self.state_pub = self.create_publisher(GridState, "/grid/state", rel)
+            self.event_pub = self.create_publisher(GridEvent, "/grid/executed_events", rel)
+            self.diag_pub = self.create_publisher(PlantDiagnostics, "/grid/diagnostics", QoSProfile(depth=10))
+            self.create_subscription(UpfcCommand, "/upfc/command", self.on_command, rel)
+            self.create_subscription(GridEvent, "/grid/events", self.on_event, rel)
+            self.create_service(ApplyEvent, "/grid/apply_event", self.on_apply_event)
+            self.sim.listeners.append(lambda ev: self.event_pub.publish(convert.event_to_msg(ev)))
+            self.cv = threading.Condition()
+            self.stop = False
+            self.done = False
+            self.overruns = 0
+            self.resyncs = 0
+            self.dropped: list[str] = []
+            self.published_at: dict[int, float] = {}
+            self.latencies: collections.deque[float] = collections.deque(maxlen=5000)
+            self.snaps = []
+            self.t_run: tuple[float, int] | None = None
+            self._diag_prev = (time.monotonic(), 0)
+            self._Clock, self._Diag = Clock, PlantDiagnostics
+            self._Event, self._Diverged, self._parse_event, self._CaseError = Event, Diverged, parse_event, CaseError
+            self._Trajectory = Trajectory
+            self.create_timer(1.0, self.on_diagnostics)
+            self.thread = threading.Thread(target=self._run, name="plant-stepper", daemon=True)
+            self.thread.start()
+            self.get_logger().info(
+                f"plant up: {self.label}, mode {self.mode}, dt {self.sim.dt * 1e3:g} ms, "
+                f"/grid/state every {self.decimation} steps"
+                + (f", waiting for {sorted(self.expect)}" if self.expect else ""))
+
+        # ---------------------------------------------------------- stepping thread
+        def _publish(self, k: int) -> None:
+            snap = self.sim.snapshot()
+            if self.traj_out and (not self.snaps or self.snaps[-1].step != k):
+                self.snaps.append(snap)  # once per step (step 0 may be re-published)
+            self.published_at[k] = time.monotonic()
+            self.published_at.pop(k - 5000, None)
+            self.state_pub.publish(convert.snapshot_to_msg(snap))
+
+        def _run(self) -> None:
+            try:
+                self._loop()
+            except Exception as exc:  # noqa: BLE001 - report, keep the node up
+                self.get_logger().error(f"stepping stopped: {exc!r}")
+            finally:
+                self.done = True
+                if self.duration > 0 and not self.stop:
+                    self._finish()
+                    import rclpy
+                    rclpy.try_shutdown()
+
+        def _wait_for_subscribers(self) -> None:
+            start = time.monotonic()
+            while not self.stop and self.state_pub.get_subscription_count() < self.min_subscribers:
+                if time.monotonic() - start > self.startup_timeout:
+                    self.get_logger().error(
+                        f"startup: {self.state_pub.get_subscription_count()} of {self.min_subscribers} "
+                        f"subscribers to /grid/state after {self.startup_timeout:g} s; starting anyway")
+                    return
+                time.sleep(0.05)
+
+        def _loop(self) -> None:
+            self._wait_for_subscribers()
+            sim, dt = self.sim, self.sim.dt
+            n_end = int(round(self.duration / dt)) if self.duration > 0 else None
+            t_anchor, k_anchor = time.monotonic(), sim.step_index
+            while not self.stop:
+                with self.cv:
+                    k = sim.step_index
+                    sim.apply_due_events()
+                    if self.mode == "realtime":
+                        self.arb.enforce_hold(k)
+                    published = k % self.decimation == 0
+                    if published:
+                        self._publish(k)
+                    if self.publish_clock:
+                        self.clock_pub.publish(self._Clock(clock=convert.stamp(sim.t)))
+                    if n_end is not None and k >= n_end:
+                        return
+                    if self.mode == "lockstep" and published:
+                        self._wait_answers(k)
+                        if self.stop:
+                            return
+                    try:
+                        sim.set_command(self.arb.cmd)
+                        sim.step()
+                    except self._Diverged as exc:
+                        self.get_logger().error(f"the simulation diverged: {exc}; stepping stopped")
+                        return
+                if k == 0:
+                    self.t_run = (time.monotonic(), 0)  # the run proper starts after step 0
+                if self.mode == "realtime":
+                    t_anchor, k_anchor = self._pace(t_anchor, k_anchor, sim.step_index, dt)
+
+        def _wait_answers(self, k: int) -> None:
+            """Lockstep: wait (releasing the lock) for every controller's answer to ``k``."""
+            start = time.monotonic()
+            if k == 0 and self.expect:
+                while not self.stop and not self.expect <= {s for s, v in self.arb.sources.items()
+                                                            if not v.dropped and v.last_step >= 0}:
+                    if time.monotonic() - start > self.startup_timeout:
+                        missing = sorted(self.expect - set(self.arb.sources))
+                        self.get_logger().error(f"startup: no answer from {missing} within "
+                                                f"{self.startup_timeout:g} s; continuing without them")
+                        break
+                    self.cv.wait(0.2)
+                    self._publish(0)  # messages sent before a subscriber matched are lost
+                start = time.monotonic()
+            while not self.stop:
+                waiting = self.arb.waiting_for(k)
+                if not waiting:
+                    return
+                left = self.timeout - (time.monotonic() - start)
+                if left <= 0:
+                    for name in waiting:
+                        self.arb.release(name, k, f"{name} silent for {self.timeout:g} s (lockstep)")
+                        self.dropped.append(name)
+                        self.get_logger().warning(f"lockstep: dropped {name} at step {k}")
+                    return
+                self.cv.wait(left)
+
+        def _pace(self, t_anchor: float, k_anchor: int, k: int, dt: float) -> tuple[float, int]:
+            target = t_anchor + (k - k_anchor) * dt
+            now = time.monotonic()
+            if now > target:
+                self.overruns += 1
+                if now - target > self.max_lag:
+                    self.resyncs += 1
+                    return now, k
+                return t_anchor, k_anchor
+            if target - now > 3e-4:
+                time.sleep(target - now - 2e-4)
+            while time.monotonic() < target:
+                time.sleep(0)
+            return t_anchor, k_anchor
+
+        def _finish(self) -> None:
+            if self.traj_out and self.snaps:
+                tr = self._Trajectory.from_snapshots(
+                    self.snaps, events=[e.to_dict() for e in self.sim.log],
+                    meta={"case": self.sim.case.name, "dt": self.sim.dt, "f0_hz": self.sim.case.f0_hz,
+                          "mode": self.mode, "source": self.label, "overruns": self.overruns,
+                          "rejected_commands": self.arb.rejected})
+                tr.save(self.traj_out)
+                self.get_logger().info(f"trajectory of {len(tr)} snapshots written to {self.traj_out}")
+            if self.t_run is not None:
+                wall = time.monotonic() - self.t_run[0]
+                steps = self.sim.step_index - self.t_run[1]
+                self.get_logger().info(
+                    f"{steps} steps ({steps * self.sim.dt:.3f} s of sim time) in {wall:.3f} s of wall time "
+                    f"after step 0: {steps / max(wall, 1e-9):.0f} steps/s, real-time factor "
+                    f"{steps * self.sim.dt / max(wall, 1e-9):.2f}, {self.overruns} overruns, "
+                    f"{self.arb.rejected} rejected commands")
+                self.t_run = None
+                self.snaps = []
+
+        # ---------------------------------------------------------- callbacks
+        @guarded
+        def on_command(self, msg) -> None:
+            now = time.monotonic()
+            update = convert.msg_to_update(msg)
+            mask_ok = all(convert.mask_is_valid(d.channel_mask) for d in msg.devices)
+            with self.cv:
+                verdict = self.arb.offer(msg.source, update, int(msg.answers_step), self.sim.step_index, mask_ok)
+                if verdict.accepted:
+                    sent = self.published_at.get(int(msg.answers_step))
+                    if sent is not None:
+                        self.latencies.append(now - sent)
+                    self.cv.notify_all()
+            if not verdict.accepted:
+                self.get_logger().warning(f"rejected command from {msg.source!r}: {verdict.reason}",
+                                          throttle_duration_sec=1.0)
+
+        def _schedule(self, msg) -> tuple[bool, str, float]:
+            try:
+                raw = convert.msg_to_event_dict(msg, *self.names)
+                with self.cv:
+                    now = self.sim.t
+                    raw.setdefault("time", now)
+                    ev = self._parse_event(raw, "/grid/events", msg.kind or "event")
+                    for attr, known in zip(("bus", "line", "machine"), self.names):
+                        val = getattr(ev, attr)
+                        if val is not None and val not in known:
+                            raise ValueError(f"no {attr} {val!r} in case {self.sim.case.name}")
+                    ev = ev.at(max(ev.time, now))
+                    self.sim.schedule(ev)
+                return True, f"scheduled {ev.describe()}", ev.time
+            except (self._CaseError, ValueError) as exc:
+                return False, str(exc), math.nan
+
+        @guarded
+        def on_event(self, msg) -> None:
+            ok, text, _ = self._schedule(msg)
+            (self.get_logger().info if ok else self.get_logger().error)(text)
+
+        def on_apply_event(self, request, response):
+            try:
+                response.accepted, response.message, response.scheduled_time = self._schedule(request.event)
+            except Exception as exc:  # noqa: BLE001 - a service must always answer
+                response.accepted, response.message, response.scheduled_time = False, repr(exc), math.nan
+            return response
+
+        @guarded
+        def on_diagnostics(self) -> None:
+            now = time.monotonic()
+            with self.cv:
+                k = self.sim.step_index
+                names, owners = self.arb.owner_table()
+                d = self._Diag()
+                d.stamp = convert.stamp(self.sim.t)
+                d.step = k
+                d.mode = self.mode
+                t_prev, k_prev = self._diag_prev
+                d.real_time_factor = (k - k_prev) * self.sim.dt / max(now - t_prev, 1e-9)
+                d.overruns = self.overruns
+                d.steps = k
+                d.rejected_commands = self.arb.rejected
+                d.channel_names, d.channel_owners = names, owners
+                lat = np.array(self.latencies) if self.latencies else np.array([math.nan])
+                d.command_latency_p50 = float(np.percentile(lat, 50))
+                d.command_latency_p99 = float(np.percentile(lat, 99))
+                d.dropped_controllers = list(self.dropped)
+                d.last_rejection = self.arb.last_rejection
+                self._diag_prev = (now, k)
+            self.diag_pub.publish(d)
+
+        def destroy_node(self) -> None:
+            self.stop = True
+            with self.cv:
+                self.cv.notify_all()
+            if self.thread.is_alive() and threading.current_thread() is not self.thread:
+                self.thread.join(timeout=5.0)
+            self._finish()
+            super().destroy_node()
+
+    return Plant()
+
+
+def main(argv=None) -> int:
+    options, ros_argv = parse_node_args(build_parser(), argv)
+    return spin_node(lambda: make_node(options), ros_argv)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
