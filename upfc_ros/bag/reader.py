@@ -31,6 +31,7 @@ class RawMessage:
     publish_time: int
     sequence: int
     data: bytes
+    file: int = 0  # index of the file in Bag.files
 
 
 @dataclass
@@ -103,8 +104,8 @@ def open_bag(path: str | Path) -> Bag:
             tm = t["topic_metadata"]
             qos[tm["name"]] = tm.get("offered_qos_profiles", [])
     bag = Bag(path=path, files=files, topics={}, definitions={}, messages=[], profiles=[], metadata=meta)
-    for f in files:
-        _read_file(f, bag, qos)
+    for i, f in enumerate(files):
+        _read_file(f, i, bag, qos)
     bag.messages.sort(key=lambda m: m.log_time)
     if meta and not bag.truncated:
         expected = int(meta.get("message_count", len(bag.messages)))
@@ -114,7 +115,7 @@ def open_bag(path: str | Path) -> Bag:
     return bag
 
 
-def _read_file(f: Path, bag: Bag, qos: dict[str, Any]) -> None:
+def _read_file(f: Path, index: int, bag: Bag, qos: dict[str, Any]) -> None:
     schemas: dict[int, Schema] = {}
     channels: dict[int, Channel] = {}
     complete = False
@@ -135,13 +136,14 @@ def _read_file(f: Path, bag: Bag, qos: dict[str, Any]) -> None:
                         bag.topics[rec.topic] = TopicInfo(
                             rec.topic, schema.name if schema else "",
                             qos.get(rec.topic) or (yaml.safe_load(meta_qos) if meta_qos else []),
-                            rec.metadata.get("topic_type_hash", ""))
+                            rec.metadata.get("topic_type_hash", ""),
+                            definition=schema.data.decode() if schema else "")
                 elif isinstance(rec, Message):
                     ch = channels.get(rec.channel_id)
                     if ch is None:
                         raise McapError(f"message on unknown channel {rec.channel_id}")
                     bag.messages.append(RawMessage(ch.topic, rec.log_time, rec.publish_time,
-                                                   rec.sequence, bytes(rec.data)))
+                                                   rec.sequence, bytes(rec.data), index))
                     bag.topics[ch.topic].count += 1
                 elif isinstance(rec, Footer):
                     complete = True

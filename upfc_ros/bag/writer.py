@@ -49,6 +49,7 @@ class TopicInfo:
     qos: list[dict[str, Any]]
     type_hash: str
     count: int = 0
+    definition: str = ""  # full ros2msg text; "" = from the installed interface files
 
 
 @dataclass
@@ -122,8 +123,9 @@ class BagWriter:
     def _register(self, topic: TopicInfo) -> None:
         assert self._mcap is not None
         if topic.type not in self._schemas:
+            text = topic.definition or message_definition(topic.type)
             self._schemas[topic.type] = self._mcap.register_schema(
-                name=topic.type, encoding="ros2msg", data=message_definition(topic.type).encode())
+                name=topic.type, encoding="ros2msg", data=text.encode())
         self._channels[topic.name] = self._mcap.register_channel(
             topic=topic.name, message_encoding="cdr", schema_id=self._schemas[topic.type],
             metadata={"offered_qos_profiles": yaml.safe_dump(topic.qos, sort_keys=False).strip(),
@@ -138,11 +140,13 @@ class BagWriter:
         self._mcap = self._stream = None
 
     # ------------------------------------------------------------------ API
-    def add_topic(self, name: str, type_name: str, qos: list[dict[str, Any]], type_hash: str) -> None:
-        """Declare a topic (once); its schema and channel go into every file from now on."""
+    def add_topic(self, name: str, type_name: str, qos: list[dict[str, Any]], type_hash: str,
+                  definition: str = "") -> None:
+        """Declare a topic (once); its schema and channel go into every file from now on.
+        ``definition`` is the full schema text (default: from the installed ``.msg`` files)."""
         if name in self.topics:
             raise BagError(f"topic {name} added twice to {self.bagdir}")
-        self.topics[name] = TopicInfo(name, type_name, qos, type_hash)
+        self.topics[name] = TopicInfo(name, type_name, qos, type_hash, definition=definition)
         self._register(self.topics[name])
 
     def write(self, topic: str, data: bytes, log_time_ns: int, publish_time_ns: int, sequence: int = 0) -> None:
@@ -156,8 +160,12 @@ class BagWriter:
         f.start_ns = min(f.start_ns, log_time_ns)
         f.end_ns = max(f.end_ns, log_time_ns)
         if self.split_size and self._stream.tell() >= self.split_size:
-            self._finish_file()
-            self._open_file()
+            self.split()
+
+    def split(self) -> None:
+        """Finish the current file and continue in the next one."""
+        self._finish_file()
+        self._open_file()
 
     def flush(self) -> None:
         """Write the open chunk to the file and flush it to the OS (crash safety)."""

@@ -84,6 +84,7 @@ class BackstepperDamper(Controller):
         self.anchor = self._angle(self.model.x0[lay.delta])
         self.psi2_hat = 0.0
         self.u = 0.0
+        self._u0: np.ndarray | None = None  # converter phases measured at the last update
         self.phi_hold = self.phi0
         self.last: dict[str, float] = {}
 
@@ -104,7 +105,7 @@ class BackstepperDamper(Controller):
         return float(pe[self.i] + self.M[self.i] / self.M.sum() * np.sum(pm - pe))
 
     def _x3_model(self, x: np.ndarray, cmd: np.ndarray) -> float:
-        return self._x3(self.model.electrical_power(x, cmd), self.model.mp[:, K_.MP_PM])
+        return self._x3(self.model.electrical_power(x, cmd, self._u0), self.model.mp[:, K_.MP_PM])
 
     def _with_u(self, cmd: np.ndarray, u: float) -> np.ndarray:
         c = cmd.copy()
@@ -140,6 +141,7 @@ class BackstepperDamper(Controller):
         self.phi_hold = phi
         out = {(self.device, "m_sr"): m, (self.device, "phi_sr"): phi}
         x, cmd = self.model.state_from_snapshot(measurement)
+        self._u0 = self.model.phase_guess(measurement)
         cmd = self._with_u(cmd, self.u)
         x1, x2, x3 = self.states(measurement)
         pm1 = float(measurement.pm[self.i])
@@ -147,7 +149,7 @@ class BackstepperDamper(Controller):
         z1, z2 = self._z(x1, x2, x3, pm1, psi)
         l3 = (self._x3_model(x, self._with_u(cmd, self.u + self.h_u))
               - self._x3_model(x, self._with_u(cmd, self.u - self.h_u))) / (2.0 * self.h_u)
-        fx = self.model.f(x, cmd)
+        fx = self.model.f(x, cmd, self._u0)
         f_t = (self._x3_model(x + self.h_t * fx, cmd) - self._x3_model(x - self.h_t * fx, cmd)) / (2.0 * self.h_t)
         dx2 = self.K * (pm1 - x3) + psi * x2
         dx3s = ((1.0 + self.KT * self.Kd) * x2 + (self.Kd + psi + self.KT) * dx2) / self.K

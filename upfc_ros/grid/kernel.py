@@ -19,9 +19,9 @@ synchronised to their sending bus: ``V_SH = k m_SH Vdc exp(-j phi_SH) u``,
 ``V_SR = k m_SR Vdc exp(-j phi_SR) u`` with ``u = V_s/|V_s|`` (thesis eq. 2.2). For a
 given ``u`` the network is linear, ``A V = b0 + C u``; one LU solve with ``1 + 2 nu``
 right-hand sides gives ``V(u) = X0 + Xc u``, and the remaining ``2 nu`` equations
-``u = g(V_s(u))`` are solved by Newton's method to 1e-13 (warm-started from the last
-solution; a zero guess starts from the direction of ``V_s`` without the converters'
-sources, which needs no history). Every RK4 stage does this at its own state: no stale
+``u = g(V_s(u))`` are solved by Newton's method with backtracking to 1e-13
+(warm-started from the last solution; a zero guess starts from the direction of ``V_s``
+without the converters' sources, which needs no history). Every RK4 stage does this at its own state: no stale
 voltages.
 """
 
@@ -52,6 +52,41 @@ def _stator(mp, i):
     ra, xdp, xq = mp[i, MP_RA], mp[i, MP_XDP], mp[i, MP_XQ]
     det = ra * ra + xq * xdp
     return -ra / det, -xq / det, xdp / det, -ra / det
+
+
+@njit(cache=True)
+def _phase_residual(sol, u, us):
+    """``F(u) = u - V_s(u)/|V_s(u)|`` per UPFC, its largest entry and its Jacobian,
+    with ``V_s(u) = X0 + Xc u`` from the solved right-hand sides ``sol``."""
+    nu = us.shape[0]
+    nv = 2 * nu
+    jac = np.empty((nv, nv))
+    f = np.empty(nv)
+    resid = 0.0
+    for j in range(nu):
+        ks = 2 * us[j]
+        vr = sol[ks, 0]
+        vi = sol[ks + 1, 0]
+        for c in range(nv):
+            vr += sol[ks, 1 + c] * u[c]
+            vi += sol[ks + 1, 1 + c] * u[c]
+        mag = math.sqrt(vr * vr + vi * vi)
+        if mag < 1e-9:  # a bolted fault at the sending bus: keep the last phase
+            gr, gi = u[2 * j], u[2 * j + 1]
+            p11, p12, p22 = 0.0, 0.0, 0.0
+        else:
+            gr, gi = vr / mag, vi / mag
+            p11, p12, p22 = (1.0 - gr * gr) / mag, -gr * gi / mag, (1.0 - gi * gi) / mag
+        f[2 * j] = u[2 * j] - gr
+        f[2 * j + 1] = u[2 * j + 1] - gi
+        resid = max(resid, abs(f[2 * j]), abs(f[2 * j + 1]))
+        for c in range(nv):
+            d_r, d_i = sol[ks, 1 + c], sol[ks + 1, 1 + c]
+            jac[2 * j, c] = -(p11 * d_r + p12 * d_i)
+            jac[2 * j + 1, c] = -(p12 * d_r + p22 * d_i)
+        jac[2 * j, 2 * j] += 1.0
+        jac[2 * j + 1, 2 * j + 1] += 1.0
+    return f, resid, jac
 
 
 @njit(cache=True)
@@ -111,40 +146,19 @@ def network_solution(x, cmd, a0, cfix, mnode, mp, us, uf, up, uguess):
             u[2 * j], u[2 * j + 1] = (sol[ks, 0] / mag0, sol[ks + 1, 0] / mag0) if mag0 > 0 else (1.0, 0.0)
     resid = 0.0
     if nu > 0:
-        nv = 2 * nu
-        jac = np.empty((nv, nv))
-        f = np.empty(nv)
+        f, resid, jac = _phase_residual(sol, u, us)
         for _ in range(NEWTON_MAX_IT):
-            resid = 0.0
-            for j in range(nu):
-                ks = 2 * us[j]
-                vr = sol[ks, 0]
-                vi = sol[ks + 1, 0]
-                for c in range(nv):
-                    vr += sol[ks, 1 + c] * u[c]
-                    vi += sol[ks + 1, 1 + c] * u[c]
-                mag = math.sqrt(vr * vr + vi * vi)
-                if mag < 1e-9:  # a bolted fault at the sending bus: keep the last phase
-                    gr, gi = u[2 * j], u[2 * j + 1]
-                    mag = 1.0
-                    p11, p12, p22 = 0.0, 0.0, 0.0
-                else:
-                    gr, gi = vr / mag, vi / mag
-                    p11, p12, p22 = (1.0 - gr * gr) / mag, -gr * gi / mag, (1.0 - gi * gi) / mag
-                f[2 * j] = u[2 * j] - gr
-                f[2 * j + 1] = u[2 * j + 1] - gi
-                resid = max(resid, abs(f[2 * j]), abs(f[2 * j + 1]))
-                for c in range(nv):
-                    d_r, d_i = sol[ks, 1 + c], sol[ks + 1, 1 + c]
-                    jac[2 * j, c] = -(p11 * d_r + p12 * d_i)
-                    jac[2 * j + 1, c] = -(p12 * d_r + p22 * d_i)
-                jac[2 * j, 2 * j] += 1.0
-                jac[2 * j + 1, 2 * j + 1] += 1.0
             if resid < NEWTON_TOL:
                 break
             du = np.linalg.solve(jac, -f)
-            for c in range(nv):
-                u[c] += du[c]
+            step = 1.0
+            for _ in range(20):  # backtracking: accept the first step that lowers the residual
+                u_try = u + step * du
+                f_try, r_try, jac_try = _phase_residual(sol, u_try, us)
+                if r_try < resid:
+                    break
+                step *= 0.5
+            u, f, resid, jac = u_try, f_try, r_try, jac_try
     v = sol[:, 0].copy()
     for c in range(2 * nu):
         v += sol[:, 1 + c] * u[c]

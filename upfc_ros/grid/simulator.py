@@ -114,25 +114,39 @@ class Simulator:
         """``dx/dt`` at the current state and command."""
         return self.f(self.x, self.cmd)
 
-    def f(self, x: np.ndarray, cmd: np.ndarray) -> np.ndarray:
+    def f(self, x: np.ndarray, cmd: np.ndarray, u0: np.ndarray | None = None) -> np.ndarray:
         """``dx/dt = f(x, cmd)`` of the model in the current topology (no side effects);
         what the linearisation and model-based controllers evaluate. The network is
-        solved from no history (``x`` may be far from the plant's state); raises
-        :class:`Diverged` if it does not solve."""
+        solved from no history (``x`` may be far from the plant's state), or from the
+        converter phases ``u0`` (see :meth:`phase_guess`); raises :class:`Diverged` if it
+        does not solve."""
         om, a0, cf, mn, mp, us, uf, up = self._args()
-        dx, resid = K.derivatives(x, cmd, om, a0, cf, mn, mp, us, uf, up, np.zeros_like(self.uguess))
+        u = np.zeros_like(self.uguess) if u0 is None else u0.copy()
+        dx, resid = K.derivatives(x, cmd, om, a0, cf, mn, mp, us, uf, up, u)
         if resid > NEWTON_FAIL:
             raise Diverged(Event(kind="diverged", time=self.t, detail=f"network residual {resid:.3g} at the given state"))
         return dx
 
-    def electrical_power(self, x: np.ndarray, cmd: np.ndarray) -> np.ndarray:
-        """Machine electrical powers ``Pe`` (pu) at ``(x, cmd)`` in the current topology."""
+    def electrical_power(self, x: np.ndarray, cmd: np.ndarray, u0: np.ndarray | None = None) -> np.ndarray:
+        """Machine electrical powers ``Pe`` (pu) at ``(x, cmd)`` in the current topology
+        (network started as in :meth:`f`)."""
         n = self.net
+        u = np.zeros_like(self.uguess) if u0 is None else u0.copy()
         _, _, mach, _, resid = K.outputs(x, cmd, n.a0, n.c_fixed, n.machine_node, self.mp,
-                                         n.upfc_s, n.upfc_far, self.up, np.zeros_like(self.uguess))
+                                         n.upfc_s, n.upfc_far, self.up, u)
         if resid > NEWTON_FAIL:
             raise Diverged(Event(kind="diverged", time=self.t, detail=f"network residual {resid:.3g} at the given state"))
         return mach[:, 0].copy()
+
+    def phase_guess(self, snap: GridSnapshot) -> np.ndarray:
+        """Converter reference phasors ``u = V_s/|V_s|`` from the measured sending-bus
+        angles: the best start of the network iteration at a measured state (from far
+        away the iteration can reach another root of the network equations)."""
+        u = np.empty(2 * len(self.case.upfcs))
+        for j, dev in enumerate(self.case.upfcs):
+            th = float(snap.bus_angle[snap.bus(dev.bus)])
+            u[2 * j], u[2 * j + 1] = math.cos(th), math.sin(th)
+        return u
 
     def state_from_snapshot(self, snap: GridSnapshot) -> tuple[np.ndarray, np.ndarray]:
         """The model state and command a snapshot describes; adopts its open branches

@@ -111,7 +111,11 @@ def make_node(kind: str, o: argparse.Namespace):
             rel = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
             self.cmd_pub = self.create_publisher(UpfcCommand, "/upfc/command", rel)
             self.est_pub = self.create_publisher(ParameterEstimate, "/upfc/estimate", rel)
-            self.create_subscription(GridState, "/grid/state", self.on_state, rel)
+            # Only the newest state matters: in real time a controller that falls behind
+            # acts on the freshest measurement instead of working through a backlog; in
+            # lockstep the plant publishes the next state only after every answer.
+            latest = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+            self.create_subscription(GridState, "/grid/state", self.on_state, latest)
             self.create_subscription(ParameterEstimate, "/upfc/estimate", self.on_estimate, rel)
             self.create_subscription(RegulatorReference, "/upfc/reference", self.on_reference, rel)
             self.create_timer(0.05, self.on_watchdog)

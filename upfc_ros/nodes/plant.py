@@ -7,7 +7,7 @@ own and talks to the graph:
 =========================  ===============================  =================================
 topic / service            type                             what
 =========================  ===============================  =================================
-``/clock``                 rosgraph_msgs/Clock              simulated time, every step
+``/clock``                 rosgraph_msgs/Clock              simulated time, with each state
 ``/grid/state``            upfc_ros_msgs/GridState          snapshot every ``decimation`` steps
 ``/upfc/command``          upfc_ros_msgs/UpfcCommand        controllers' channel values (in)
 ``/grid/events``           upfc_ros_msgs/GridEvent          events to execute (in)
@@ -151,6 +151,9 @@ def make_node(o: argparse.Namespace):
             self._Event, self._Diverged, self._parse_event, self._CaseError = Event, Diverged, parse_event, CaseError
             self._Trajectory = Trajectory
             self.create_timer(1.0, self.on_diagnostics)
+            # The stepper and the executor thread share the GIL: switch often, so that
+            # neither waits the default 5 ms for the other.
+            sys.setswitchinterval(2e-4)
             self.thread = threading.Thread(target=self._run, name="plant-stepper", daemon=True)
             self.thread.start()
             self.get_logger().info(
@@ -179,6 +182,12 @@ def make_node(o: argparse.Namespace):
                     import rclpy
                     rclpy.try_shutdown()
 
+        def _flush_log(self) -> None:
+            """Log the arbiter's ownership changes, joins and fail-safes as they happen."""
+            for line in self.arb.log:
+                self.get_logger().info(line)
+            self.arb.log.clear()
+
         def _wait_for_subscribers(self) -> None:
             start = time.monotonic()
             while not self.stop and self.state_pub.get_subscription_count() < self.min_subscribers:
@@ -200,15 +209,17 @@ def make_node(o: argparse.Namespace):
                     sim.apply_due_events()
                     if self.mode == "realtime":
                         self.arb.enforce_hold(k)
+                        self._flush_log()
                     published = k % self.decimation == 0
                     if published:
                         self._publish(k)
-                    if self.publish_clock:
-                        self.clock_pub.publish(self._Clock(clock=convert.stamp(sim.t)))
+                        if self.publish_clock:
+                            self.clock_pub.publish(self._Clock(clock=convert.stamp(sim.t)))
                     if n_end is not None and k >= n_end:
                         return
                     if self.mode == "lockstep" and published:
                         self._wait_answers(k)
+                        self._flush_log()
                         if self.stop:
                             return
                     try:
@@ -258,10 +269,9 @@ def make_node(o: argparse.Namespace):
                     self.resyncs += 1
                     return now, k
                 return t_anchor, k_anchor
-            if target - now > 3e-4:
-                time.sleep(target - now - 2e-4)
-            while time.monotonic() < target:
-                time.sleep(0)
+            # A plain sleep (about 0.1 ms late at worst): spinning on the GIL would starve
+            # the executor thread that takes the commands in.
+            time.sleep(target - now)
             return t_anchor, k_anchor
 
         def _finish(self) -> None:
@@ -292,14 +302,14 @@ def make_node(o: argparse.Namespace):
             mask_ok = all(convert.mask_is_valid(d.channel_mask) for d in msg.devices)
             with self.cv:
                 verdict = self.arb.offer(msg.source, update, int(msg.answers_step), self.sim.step_index, mask_ok)
+                self._flush_log()
                 if verdict.accepted:
                     sent = self.published_at.get(int(msg.answers_step))
                     if sent is not None:
                         self.latencies.append(now - sent)
                     self.cv.notify_all()
             if not verdict.accepted:
-                self.get_logger().warning(f"rejected command from {msg.source!r}: {verdict.reason}",
-                                          throttle_duration_sec=1.0)
+                self.get_logger().warning(f"rejected command from {msg.source!r}: {verdict.reason}")
 
         def _schedule(self, msg) -> tuple[bool, str, float]:
             try:

@@ -13,8 +13,9 @@ exists: a plant started after the recorder loses no message to discovery delay.
 Drops are counted per publisher from the DDS publication sequence numbers: a gap
 between two messages received from one publisher is a message the recorder missed.
 A line with messages written and dropped is logged every ``--report-period`` s and
-printed at the end. It spins an ``EventsExecutor`` (every callback catches its
-exceptions: one that raised would hang that executor). SIGINT or SIGTERM finish the bag (MCAP summary and footer,
+printed at the end. It spins the default executor: the ``EventsExecutor`` of rclpy
+9.1.2 fails (``SystemError``) on raw subscriptions whose callback takes the message
+info, which carries the receive time and sequence numbers. SIGINT or SIGTERM finish the bag (MCAP summary and footer,
 ``metadata.yaml``); the open chunk is flushed every ``--flush-period`` s so that after
 a SIGKILL the messages up to the last flush can be read back (``upfc-ros bag reindex``).
 """
@@ -246,7 +247,6 @@ def main(argv=None) -> int:
 
     import rclpy
     from rclpy.executors import ExternalShutdownException
-    from rclpy.experimental import EventsExecutor
     from rclpy.signals import SignalHandlerOptions
 
     rclpy.init(args=list(ros_argv), signal_handler_options=SignalHandlerOptions.ALL)
@@ -254,9 +254,7 @@ def main(argv=None) -> int:
     status = 0
     try:
         node = make_node(options, writer)
-        executor = EventsExecutor()  # about twice the callback rate of the default executor
-        executor.add_node(node)
-        executor.spin()
+        rclpy.spin(node)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -1,0 +1,296 @@
+"""The live node graph with real processes on DDS: lockstep equivalence, live swap,
+kills, bad commands, real-time diagnostics (issue 6)."""
+from __future__ import annotations
+
+import dataclasses
+import math
+import re
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+import yaml
+
+pytestmark = pytest.mark.ros
+
+HYBRID = ("regulator", "estimator", "damper")
+TYPES = {"regulator": "ac_dc_regulator", "estimator": "parameter_estimator",
+         "damper": "backstepping_damper", "lead_lag": "lead_lag_damper"}
+
+
+class Listener:
+    """Collects /grid/state (one per step) and /grid/diagnostics. (Not /upfc/command: at
+    1 kHz per controller that is more than a test process keeps up with; the plant's log
+    says who joined, took a channel over or failed safe, at which step.)"""
+
+    def __init__(self, ros_node):
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from upfc_ros_msgs.msg import GridState, PlantDiagnostics
+        qos = QoSProfile(depth=5000, reliability=ReliabilityPolicy.RELIABLE)
+        self.states: dict[int, object] = {}
+        self.diags = []
+        self.state_sub = ros_node.node.create_subscription(
+            GridState, "/grid/state", lambda m: self.states.setdefault(m.step, m), qos)
+        ros_node.node.create_subscription(PlantDiagnostics, "/grid/diagnostics", self.diags.append, qos)
+
+    @property
+    def last_step(self) -> int:
+        return max(self.states) if self.states else -1
+
+    def series(self, field: str, index: int = 0) -> tuple[np.ndarray, np.ndarray]:
+        steps = np.array(sorted(self.states))
+        return steps, np.array([getattr(self.states[k], field)[index] for k in steps])
+
+
+def start_controllers(ros_procs, scenario: str, names, wait_estimate: bool = True):
+    procs = {}
+    for n in names:
+        args = ["--scenario", scenario, "--controller", n]
+        if wait_estimate and "estimator" in names and n != "estimator":
+            args.append("--wait-estimate")
+        procs[n] = ros_procs.start(TYPES[n], *args)
+    return procs
+
+
+def wait_exit(ros_node, proc, timeout, what):
+    ros_node.spin_until(lambda: proc.poll() is not None, timeout, what)
+    assert proc.returncode == 0, f"{what}: exit status {proc.returncode}"
+
+
+def in_process(scenario: str, duration: float):
+    from upfc_ros.control.registry import run_scenario
+    from upfc_ros.scenario import load_scenario
+    sc = dataclasses.replace(load_scenario(scenario), duration=duration, decimation=1)
+    return run_scenario(sc).trajectory
+
+
+def test_lockstep_run_reproduces_the_in_process_run(ros_procs, ros_node, tmp_path):
+    """The default scenario through ROS equals the in-process run at every published step."""
+    duration = 1.2  # fault at 0.5 s, clearing and damper activation at 0.65 s
+    lis = Listener(ros_node)
+    start_controllers(ros_procs, "two_machine_hybrid", HYBRID)
+    npz = tmp_path / "ros.npz"
+    plant = ros_procs.start("plant", "--scenario", "two_machine_hybrid", "--mode", "lockstep",
+                            "--duration", str(duration), "--expect", ",".join(HYBRID),
+                            "--min-subscribers", "4", "--trajectory-out", str(npz))
+    wait_exit(ros_node, plant, 120, "the lockstep plant to finish")
+    ros_node.spin_until(lambda: lis.last_step >= 1200, 10, "the last state")
+    ip = in_process("two_machine_hybrid", duration)
+    assert sorted(lis.states) == list(range(1201)) == ip.step.tolist()
+    delta = np.array([lis.states[k].delta for k in range(1201)])
+    m_sr = np.array([lis.states[k].m_sr for k in range(1201)])
+    assert np.max(np.abs(delta - ip.delta)) <= 1e-9
+    assert np.max(np.abs(m_sr - ip.m_sr)) <= 1e-9
+    assert np.ptp(delta[:, 0] - delta[:, 1]) > 0.2  # a real swing, not a flat run
+    assert m_sr[-1, 0] != 0.0 and m_sr[600, 0] == 0.0  # the damper acted after 0.65 s only
+    kinds = [lis.states[k].active_faults for k in (400, 550, 700)]
+    assert kinds == [[], ["line L1 at 0.95"], []]
+    assert list(lis.states[700].open_branches) == ["L1"]
+
+
+def test_launch_command_runs_the_default_scenario(tmp_path):
+    """`upfc-ros launch` (what `make demo` runs) supervises the graph and prints the summary."""
+    out = subprocess.run([sys.executable, "-m", "upfc_ros.cli", "launch", "--duration", "0.8",
+                          "--out", str(tmp_path)], capture_output=True, text=True, timeout=180)
+    assert out.returncode == 0, out.stdout + out.stderr
+    assert "two_machine_hybrid: case two_machine, 0.800 s simulated in 800 steps of 1 ms" in out.stdout
+    assert re.search(r"event at 0\.500 s: fault L1", out.stdout)
+    assert re.search(r"event at 0\.650 s: clear L1", out.stdout)
+    from upfc_ros.grid.trajectory import Trajectory
+    tr = Trajectory.load(tmp_path / "two_machine_hybrid.lockstep.npz")
+    assert np.max(np.abs(tr.delta - in_process("two_machine_hybrid", 0.8).delta)) <= 1e-9
+
+
+def _write_scenario(tmp_path, fault_at: float, controllers: list[dict], duration: float = 60.0) -> str:
+    path = tmp_path / "live.yaml"
+    path.write_text(yaml.safe_dump({
+        "name": "live", "case": "two_machine", "duration": duration, "decimation": 1,
+        "events": [{"time": fault_at, "kind": "fault", "line": "L1", "fraction": 0.95},
+                   {"time": fault_at + 0.15, "kind": "clear", "line": "L1", "open_line": True}],
+        "controllers": controllers}))
+    return str(path)
+
+
+def test_live_swap_moves_ownership_bumplessly(ros_procs, ros_node, tmp_path):
+    """Lockstep (deterministic on a loaded machine): the backstepping damper starts during
+    the post-fault swing while the lead-lag owns m_SR, then the lead-lag is SIGKILLed."""
+    scenario = _write_scenario(tmp_path, 0.5, [
+        {"type": "ac_dc_regulator", "name": "regulator"},
+        {"type": "lead_lag_damper", "name": "lead_lag", "preset": "hand_tuned_two_machine"},
+        {"type": "backstepping_damper", "name": "damper"}])
+    lis = Listener(ros_node)
+    procs = start_controllers(ros_procs, scenario, ("regulator", "lead_lag"))
+    plant = ros_procs.start("plant", "--scenario", scenario, "--mode", "lockstep", "--duration", "6",
+                            "--expect", "regulator,lead_lag", "--min-subscribers", "3",
+                            "--lockstep-timeout", "0.3")
+    ros_node.spin_until(lambda: lis.last_step >= 800, 60, "the post-fault swing")
+    procs["damper"] = ros_procs.start(TYPES["damper"], "--scenario", scenario, "--controller", "damper")
+    takeover = re.compile(r"step (\d+): UPFC1\.m_sr owner lead_lag -> damper")
+    ros_node.spin_until(lambda: takeover.search(ros_procs.log(plant)), 60,
+                        "the plant to log that the damper took m_SR over")
+    swap_step = int(takeover.search(ros_procs.log(plant)).group(1))
+    assert ros_procs.kill(procs["lead_lag"]) == -9
+    wait_exit(ros_node, plant, 120, "the plant to finish")
+    ros_node.spin_until(lambda: lis.last_step >= 6000, 10, "the last state")
+    log = ros_procs.log(plant)
+    drop = re.search(r"lockstep: dropped lead_lag at step (\d+)", log)
+    assert drop and int(drop.group(1)) > swap_step
+    steps, m_sr = lis.series("m_sr")
+    _, phi = lis.series("phi_sr")
+    assert steps.tolist() == list(range(6001)), "the plant published every step"
+    signed = m_sr * np.where(np.cos(phi - math.pi / 2) >= 0, 1.0, -1.0)  # along phi_sr0 = 90 deg
+    near = (steps >= swap_step - 20) & (steps <= swap_step + 20)
+    jumps = np.abs(np.diff(signed[near]))
+    assert jumps.max() < 2e-3, f"applied m_SR jumped by {jumps.max():.2e} at the swap"
+    d12 = np.array([lis.states[k].delta[0] - lis.states[k].delta[1] for k in steps])
+    first_swing = np.ptp(d12[650:2000])
+    last = np.ptp(d12[-1000:])
+    assert last < 0.05 * first_swing, f"swing not damped: {last:.4f} rad peak to peak vs {first_swing:.4f}"
+    assert np.all(np.isfinite(d12))
+    assert "UPFC1.m_sr owner damper -> lead_lag" not in log  # the old owner never took it back
+
+
+def test_killed_controllers_hold_then_fail_safe_and_restart_bumplessly(ros_procs, ros_node, tmp_path):
+    scenario = _write_scenario(tmp_path, 1.5, [
+        {"type": "ac_dc_regulator", "name": "regulator"},
+        {"type": "lead_lag_damper", "name": "lead_lag", "preset": "hand_tuned_two_machine"}])
+    lis = Listener(ros_node)
+    procs = start_controllers(ros_procs, scenario, ("regulator", "lead_lag"))
+    plant = ros_procs.start("plant", "--scenario", scenario, "--mode", "realtime", "--hold-time", "0.5",
+                            "--min-subscribers", "3")
+    alive = lambda: ros_procs.check_alive(plant)  # noqa: E731
+    from upfc_ros.grid import Simulator
+    from upfc_ros.grid.kernel import M_SH, M_SR
+    cmd0 = Simulator("two_machine").cmd0
+    ros_node.spin_until(lambda: lis.last_step >= 1800, 60, "the post-fault swing", alive)
+    assert "fail-safe" not in ros_procs.log(plant), "a live controller was failed safe"
+    for name, field, col in (("lead_lag", "m_sr", M_SR), ("regulator", "m_sh", M_SH)):
+        assert ros_procs.kill(procs[name]) == -9
+        seen = len(ros_procs.log(plant))
+        failsafe = re.compile(rf"step (\d+): UPFC1\.{field} fail-safe to [-\d.e]+ \({name} silent for 0.5 s\)")
+        ros_node.spin_until(lambda: failsafe.search(ros_procs.log(plant), seen), 20, f"{field} to fail safe", alive)
+        safe_step = int(failsafe.search(ros_procs.log(plant), seen).group(1))
+        ros_node.spin_until(lambda: lis.last_step >= safe_step + 300, 20, "0.3 s after the fail-safe", alive)
+        steps, v = lis.series(field)
+        before = steps <= safe_step
+        changes = steps[before][1:][np.diff(v[before]) != 0]
+        k_last = changes[-1]  # the last value the killed controller set
+        held = v[steps == k_last][0]
+        assert held != cmd0[0, col], f"{field} was already at its operating point"
+        # held for the hold time (500 steps after its last answer), then the operating point
+        # (the hold counts from the step its last command answered, a few steps before it landed)
+        assert 450 <= safe_step - k_last <= 560, f"{field} failed safe {safe_step - k_last} steps after its last change"
+        assert np.all(v[(steps >= k_last) & (steps <= safe_step)] == held)
+        assert np.all(v[(steps > safe_step + 1) & (steps <= safe_step + 300)] == cmd0[0, col])
+        assert all(np.all(np.isfinite(lis.states[k].delta)) for k in steps[-300:])
+        # restarted: takes its channels back bumplessly from the applied (operating-point) value
+        seen = len(ros_procs.log(plant))
+        procs[name] = ros_procs.start(TYPES[name], "--scenario", scenario, "--controller", name)
+        retake = re.compile(rf"step (\d+): UPFC1\.{field} owner - -> {name}")
+        ros_node.spin_until(lambda: retake.search(ros_procs.log(plant), seen), 60, f"the restarted {name}", alive)
+        first = int(retake.search(ros_procs.log(plant), seen).group(1))
+        ros_node.spin_until(lambda: lis.last_step >= first + 50, 10, "50 steps more", alive)
+        steps, v = lis.series(field)
+        k = np.flatnonzero(steps >= first)[0]
+        assert abs(v[k + 5] - cmd0[0, col]) < 1e-3  # no bump: resumed from the applied value
+    diag = lis.diags[-1]
+    assert diag.step > 3000 and diag.overruns <= diag.steps
+    assert ros_procs.stop(plant) == 0
+
+
+SENTINEL = 1234.5678
+
+
+def _infinite(msg) -> bytes:
+    """``msg`` serialized, with the value SENTINEL replaced by +inf: the Python message
+    classes refuse to hold an infinity, a C++ or a buggy sender need not."""
+    import struct
+    from rclpy.serialization import serialize_message
+    raw = serialize_message(msg)
+    assert raw.count(struct.pack("<d", SENTINEL)) == 1
+    return raw.replace(struct.pack("<d", SENTINEL), struct.pack("<d", math.inf))
+
+
+def _bad_commands(step: int):
+    """(description, UpfcCommand or its serialized bytes) pairs the plant must reject."""
+    from upfc_ros_msgs.msg import DeviceCommand, UpfcCommand
+
+    def cmd(answers, **dev):
+        c = UpfcCommand(source="rogue", answers_step=answers)
+        c.devices = [DeviceCommand(**{"device": "UPFC1", "channel_mask": DeviceCommand.M_SR, **dev})]
+        return c
+    return [
+        ("NaN", cmd(step, m_sr=math.nan)),
+        ("infinite phase", _infinite(cmd(step, channel_mask=DeviceCommand.PHI_SH, phi_sh=SENTINEL))),
+        ("out of range", cmd(step, channel_mask=DeviceCommand.M_SH, m_sh=1.5)),
+        ("unknown device", cmd(step, device="UPFC9", m_sr=0.01)),
+        ("a step from the past", cmd(step - 200, m_sr=0.01)),  # max age 100 steps
+        ("a step not yet published", cmd(step + 100_000, m_sr=0.01)),
+        ("empty mask", cmd(step, channel_mask=0, m_sr=0.01)),
+        ("unknown mask bit", cmd(step, channel_mask=0x10, m_sr=0.01)),
+    ]
+
+
+def _lockstep_run(ros_procs, ros_node, tmp_path, tag: str, rogue: bool):
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from upfc_ros_msgs.msg import UpfcCommand
+    from upfc_ros.grid.trajectory import Trajectory
+    lis = Listener(ros_node)
+    pub = ros_node.node.create_publisher(UpfcCommand, "/upfc/command",
+                                         QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+    names = ("regulator", "damper")
+    for n, t in (("regulator", "ac_dc_regulator"), ("damper", "lead_lag_damper")):
+        ros_procs.start(t, "--scenario", "two_machine_leadlag", "--controller", n)
+    npz = tmp_path / f"{tag}.npz"
+    plant = ros_procs.start("plant", "--scenario", "two_machine_leadlag", "--mode", "lockstep",
+                            "--duration", "1.0", "--expect", ",".join(names), "--min-subscribers", "3",
+                            "--max-age-steps", "100", "--trajectory-out", str(npz))
+    sent = 0
+    if rogue:
+        ros_node.wait_matched(pub, 30)
+        for at in (300, 520, 700):  # before, during and after the fault
+            ros_node.spin_until(lambda: lis.last_step >= at, 60, f"step {at}")
+            for _, c in _bad_commands(lis.last_step):
+                pub.publish(c)
+                sent += 1
+    wait_exit(ros_node, plant, 120, f"the {tag} run")
+    ros_node.node.destroy_subscription(lis.state_sub)
+    return Trajectory.load(npz), sent, ros_procs.log(plant)
+
+
+def test_bad_commands_are_rejected_counted_and_change_nothing(ros_procs, ros_node, tmp_path):
+    clean, _, _ = _lockstep_run(ros_procs, ros_node, tmp_path, "clean", rogue=False)
+    ros_procs.stop_all()
+    dirty, sent, log = _lockstep_run(ros_procs, ros_node, tmp_path, "dirty", rogue=True)
+    assert sent == 24
+    assert dirty.meta["rejected_commands"] == sent and clean.meta["rejected_commands"] == 0
+    for field in ("delta", "omega", "m_sr", "m_sh", "vdc"):
+        assert np.array_equal(getattr(clean, field), getattr(dirty, field)), field
+    for reason in ("is not finite", "outside [0, 1]", "unknown device 'UPFC9'", "stale: answers step",
+                   "which is not published yet", "channel mask is empty or has unknown bits"):
+        assert reason in log, reason
+
+
+def test_realtime_run_publishes_consistent_diagnostics(ros_procs, ros_node):
+    lis = Listener(ros_node)
+    plant = ros_procs.start("plant", "--case", "two_machine", "--mode", "realtime", "--decimation", "10",
+                            "--min-subscribers", "1")
+    alive = lambda: ros_procs.check_alive(plant)  # noqa: E731
+    t0 = time.monotonic()
+    ros_node.spin_until(lambda: time.monotonic() - t0 > 20.0, 30, "20 s of real time", alive)
+    assert ros_procs.stop(plant) == 0
+    d = lis.diags
+    assert len(d) >= 15, f"{len(d)} diagnostics in 20 s (about 1 Hz expected)"
+    steps = np.array([x.steps for x in d])
+    assert np.all(np.diff(steps) > 0) and all(x.step == x.steps for x in d)
+    assert all(x.mode == "realtime" and 0 <= x.overruns <= x.steps for x in d)
+    rtf = np.array([x.real_time_factor for x in d[1:]])
+    # each RTF is the sim time advanced over the wall time since the previous message
+    span = (steps[-1] - steps[1]) * 1e-3
+    assert np.all((rtf > 0) & (rtf < 3)) and span > 5.0
+    final = re.search(r"(\d+) steps \(.*real-time factor ([\d.]+), (\d+) overruns", ros_procs.log(plant))
+    assert final, "the plant's closing line"
+    assert int(final.group(1)) >= steps[-1] and int(final.group(3)) >= d[-1].overruns
+    print(f"realtime 20 s: median RTF {np.median(rtf):.3f}, overruns {final.group(3)} of {final.group(1)} steps")

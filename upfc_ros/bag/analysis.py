@@ -1,0 +1,106 @@
+"""From a bag to what ``upfc-ros analyze`` reports: a trajectory, the plant's diagnostics.
+
+:func:`trajectory_from_bag` deserializes ``/grid/state`` into snapshots
+(:func:`upfc_ros.nodes.convert.msg_to_snapshot`, bit-exact) and builds the same
+:class:`~upfc_ros.grid.trajectory.Trajectory` an in-process run gives, with the events of
+``/grid/executed_events``; :func:`upfc_ros.analysis.run_metrics.run_metrics` then computes
+the metrics of both the same way. Repeated states of one step (a lockstep plant
+re-publishes step 0 until its controllers have joined) are kept once.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+from .reader import Bag
+
+STATE_TOPIC = "/grid/state"
+EVENT_TOPIC = "/grid/executed_events"
+DIAG_TOPIC = "/grid/diagnostics"
+
+
+@dataclass
+class BagRun:
+    """One recorded run: its trajectory, the plant's diagnostics summary, warnings."""
+
+    trajectory: Any
+    diagnostics: dict[str, Any] | None
+    warnings: list[str] = field(default_factory=list)
+    repeated_states: int = 0
+
+
+def _deserialize(data: bytes, cls: Any) -> Any:
+    from rclpy.serialization import deserialize_message
+    return deserialize_message(data, cls)
+
+
+def _f0_hz(case_name: str) -> float | None:
+    """The case's nominal frequency, if the case is known here (for the plots' Hz axis)."""
+    from upfc_ros.grid import CaseError, load_case
+    try:
+        return float(load_case(case_name).f0_hz)
+    except (CaseError, OSError, ValueError):
+        return None
+
+
+def trajectory_from_bag(bag: Bag, state_topic: str = STATE_TOPIC) -> BagRun:
+    """The run recorded in ``bag``; raises ``ValueError`` naming the bag without states."""
+    from upfc_ros_msgs.msg import GridEvent, GridState, PlantDiagnostics
+
+    from upfc_ros.grid.trajectory import Trajectory
+    from upfc_ros.nodes.convert import msg_to_snapshot
+
+    warnings = list(bag.warnings)
+    snaps, seen, repeated = [], set(), 0
+    for m in bag.select(state_topic):
+        snap = msg_to_snapshot(_deserialize(m.data, GridState))
+        if snap.step in seen:
+            repeated += 1
+            continue
+        seen.add(snap.step)
+        snaps.append(snap)
+    if not snaps:
+        raise ValueError(f"{bag.path}: no {state_topic} messages (topics: "
+                         f"{', '.join(sorted(bag.topics)) or 'none'}); record the plant's state topic")
+    snaps.sort(key=lambda s: s.step)
+    steps = [s.step for s in snaps]
+    gaps = [(a, b) for a, b in zip(steps, steps[1:]) if b - a != steps[1] - steps[0]] if len(steps) > 1 else []
+    if gaps:
+        warnings.append(f"{bag.path}: {len(gaps)} gap(s) in the recorded steps, first after step "
+                        f"{gaps[0][0]} (next {gaps[0][1]}): messages were lost while recording")
+    events = []
+    for m in bag.select(EVENT_TOPIC):
+        ev = _deserialize(m.data, GridEvent)
+        events.append({"kind": ev.kind, "time": float(ev.time), "target": ev.target, "detail": ev.detail})
+    case = snaps[0].case_name
+    dt = snaps[-1].t / snaps[-1].step if snaps[-1].step else math.nan
+    meta = {"case": case, "dt": dt, "source": str(bag.path)}
+    f0 = _f0_hz(case)
+    if f0 is not None:
+        meta["f0_hz"] = f0
+    traj = Trajectory.from_snapshots(snaps, events=events, meta=meta)
+    diags = [_deserialize(m.data, PlantDiagnostics) for m in bag.select(DIAG_TOPIC)]
+    return BagRun(traj, _diagnostics_summary(diags), warnings, repeated)
+
+
+def _diagnostics_summary(diags: list[Any]) -> dict[str, Any] | None:
+    """Real-time factor, overruns, rejections and latency from the plant's ~1 Hz diagnostics."""
+    if not diags:
+        return None
+    last = diags[-1]
+    rtf = [d.real_time_factor for d in diags if math.isfinite(d.real_time_factor) and d.real_time_factor > 0]
+    return {
+        "mode": last.mode,
+        "live": last.mode == "realtime",
+        "messages": len(diags),
+        "real_time_factor_mean": sum(rtf) / len(rtf) if rtf else None,
+        "real_time_factor_min": min(rtf) if rtf else None,
+        "overruns": int(last.overruns),
+        "steps": int(last.steps),
+        "rejected_commands": int(last.rejected_commands),
+        "command_latency_p50_ms": 1e3 * last.command_latency_p50,
+        "command_latency_p99_ms": 1e3 * last.command_latency_p99,
+        "dropped_controllers": list(last.dropped_controllers),
+    }
