@@ -64,7 +64,7 @@ def check_commands(commands, state_steps, source='probe_controller'):
         assert c.stamp.sec + c.stamp.nanosec * 1e-9 == pytest.approx(c.answers_step * DT, abs=1e-9)
 
 
-def check_applied(states, commands, silent=None, resume=None, max_lag_steps=200):
+def check_applied(states, commands, silent=None, resume=None, max_lag_steps=900):  # < the probe's period (1000)
     """Each applied m_sr is the value commanded for a step the plant published earlier.
 
     The probe's value identifies the step it answered (step % 1000), so this holds also

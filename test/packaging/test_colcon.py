@@ -104,4 +104,4 @@ def test_colcon_built_plant_runs_from_the_prefix(colcon_install):
     r = run_in_prefix(colcon_install,
                       f'"{colcon_install}/upfc_ros/lib/upfc_ros/plant" --help')
     assert r.returncode == 0, r.stdout + r.stderr
-    assert 'PLACEHOLDER plant' in r.stdout
+    assert 'The upfc_ros plant: integrates a case' in r.stdout
