@@ -51,7 +51,7 @@ def run(args: argparse.Namespace) -> int:
     from ..grid.case import CaseError, load_case
     from ..grid.linear import ZERO_TOL, analyse, closed_loop, controllability, lead_lag_block, linearise
     from ..grid.simulator import Simulator
-    from ..grid.tuning import _regulator, preset_params
+    from ..grid.tuning import preset_params, regulator_blocks
 
     try:
         case = load_case(args.case)
@@ -69,7 +69,7 @@ def run(args: argparse.Namespace) -> int:
         blocks, label = [], "open loop"
         reg_name = args.regulator or ("default" if args.controller else None)
         if reg_name and reg_name != "none" and case.upfcs:
-            blocks += _regulator(plant, case, reg_name)
+            blocks += regulator_blocks(plant, case, reg_name)
             label = f"ac_dc_regulator '{reg_name}'"
         if args.controller:
             params, other, name = preset_params(case.name, args.controller)

@@ -83,7 +83,7 @@ class TuningResult:
         return self.closed.min_zeta()
 
 
-def _regulator(sys: LinearSystem, case: Case, preset: str) -> list:
+def regulator_blocks(sys: LinearSystem, case: Case, preset: str) -> list:
     p = load_preset("ac_dc_regulator", preset)
     return [regulator_block(sys, u.name, str(p.get("bus", u.bus)), u.vdc0, p["cp"], p["ci"])
             for u in case.upfcs[:1]]
@@ -123,7 +123,7 @@ def tune_lead_lag(case: Case | str, bounds: Mapping[str, tuple[float, float]] | 
     sys = linearise(case)
     machines = sys.machines
     other = other_machine or (next(m for m in machines if m != machines[0]) if input == "w1-w2" else None)
-    reg = _regulator(sys, case, regulator) if regulator else []
+    reg = regulator_blocks(sys, case, regulator) if regulator else []
     open_ms = analyse(closed_loop(sys, reg))
     skip: list[complex] = []
     if targets == "controllable":
