@@ -25,9 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
-import yaml
-
-from .grid.case import Case, CaseError, load_case
+from .grid.case import Case, CaseError, load_case, read_config
 from .grid.events import Event, parse_event
 
 SCENARIO_DIR = Path(__file__).resolve().parents[1] / "config" / "scenarios"
@@ -78,26 +76,9 @@ class Scenario:
     description: str = ""
 
 
-def resolve_scenario_path(name_or_path: str | Path) -> Path:
-    p = Path(name_or_path)
-    if p.suffix in (".yaml", ".yml") or p.exists():
-        return p
-    candidate = SCENARIO_DIR / f"{name_or_path}.yaml"
-    if not candidate.exists():
-        known = ", ".join(sorted(q.stem for q in SCENARIO_DIR.glob("*.yaml")))
-        raise CaseError(str(name_or_path), "scenario", f"no such scenario; known scenarios: {known}")
-    return candidate
-
-
 def load_scenario(name_or_path: str | Path) -> Scenario:
-    path = resolve_scenario_path(name_or_path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except FileNotFoundError:
-        raise CaseError(str(path), "scenario", "file not found") from None
-    except yaml.YAMLError as exc:
-        raise CaseError(str(path), "scenario", f"not valid YAML: {exc}") from None
-    return parse_scenario(data, str(path))
+    """Load and validate a scenario by name (``config/scenarios``) or path."""
+    return parse_scenario(*read_config(name_or_path, SCENARIO_DIR, "scenario"))
 
 
 def _num(src: str, key: str, raw: Any, *, gt: float | None = None) -> float:

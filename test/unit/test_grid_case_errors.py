@@ -71,7 +71,7 @@ def test_unparsable_yaml_and_missing_case(tmp_path):
     path.write_text("buses: [unclosed\n")
     with pytest.raises(CaseError, match=r"broken.yaml: case: not valid YAML"):
         load_case(path)
-    with pytest.raises(CaseError, match=r"no_such_case: case: no such case file; known cases: .*two_machine"):
+    with pytest.raises(CaseError, match=r"no_such_case: case: no such case file; known: .*two_machine"):
         load_case("no_such_case")
 
 

@@ -12,7 +12,7 @@ from upfc_ros.control.presets import preset_path
 from upfc_ros.control.registry import run_scenario
 from upfc_ros.analysis.metrics import matrix_pencil
 from upfc_ros.grid.linear import analyse, closed_loop, lead_lag_block, linearise
-from upfc_ros.grid.tuning import _regulator, preset_params, tune_lead_lag, write_preset
+from upfc_ros.grid.tuning import regulator_blocks, preset_params, tune_lead_lag, write_preset
 from upfc_ros.grid import load_case
 from upfc_ros.scenario import ControllerSpec, load_scenario
 
@@ -22,7 +22,7 @@ def _closed(case_name: str):
     params, other, _ = preset_params(case_name, f"tuned_{case_name}")
     sys = linearise(case)
     blocks = [lead_lag_block(sys, params, case.upfcs[0].name, sys.machines[0], other)]
-    return analyse(closed_loop(sys, blocks + _regulator(sys, case, "default")))
+    return analyse(closed_loop(sys, blocks + regulator_blocks(sys, case, "default")))
 
 
 def test_small_budget_tuning_improves_and_writes(tmp_path):

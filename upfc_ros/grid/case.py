@@ -259,28 +259,26 @@ class _Reader:
         return raw
 
 
-def resolve_case_path(name_or_path: str | Path) -> Path:
-    """``two_machine`` -> ``config/cases/two_machine.yaml``; a path is taken as is."""
+def read_config(name_or_path: str | Path, directory: Path, what: str) -> tuple[Any, str]:
+    """The YAML data of a config file and its path: ``two_machine`` means
+    ``<directory>/two_machine.yaml``, a path is taken as is. Errors name the file."""
     p = Path(name_or_path)
-    if p.suffix in (".yaml", ".yml") or p.exists():
-        return p
-    candidate = CASE_DIR / f"{name_or_path}.yaml"
-    if not candidate.exists():
-        known = ", ".join(sorted(q.stem for q in CASE_DIR.glob("*.yaml")))
-        raise CaseError(str(name_or_path), "case", f"no such case file; known cases: {known}")
-    return candidate
+    if not (p.suffix in (".yaml", ".yml") or p.exists()):
+        p = directory / f"{name_or_path}.yaml"
+        if not p.exists():
+            known = ", ".join(sorted(q.stem for q in directory.glob("*.yaml")))
+            raise CaseError(str(name_or_path), what, f"no such {what} file; known: {known}")
+    try:
+        return yaml.safe_load(p.read_text()), str(p)
+    except FileNotFoundError:
+        raise CaseError(str(p), what, "file not found") from None
+    except yaml.YAMLError as exc:
+        raise CaseError(str(p), what, f"not valid YAML: {exc}") from None
 
 
 def load_case(name_or_path: str | Path) -> Case:
     """Load and validate a case by name (``config/cases``) or path."""
-    path = resolve_case_path(name_or_path)
-    try:
-        data = yaml.safe_load(path.read_text())
-    except FileNotFoundError:
-        raise CaseError(str(path), "case", "file not found") from None
-    except yaml.YAMLError as exc:
-        raise CaseError(str(path), "case", f"not valid YAML: {exc}") from None
-    return parse_case(data, str(path))
+    return parse_case(*read_config(name_or_path, CASE_DIR, "case"))
 
 
 def parse_case(data: Any, source: str = "<dict>") -> Case:
