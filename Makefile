@@ -9,11 +9,12 @@ ROS_ENV := VIRTUAL_ENV=$(VENV) PATH=$(VENV)/bin:$$PATH \
            AMENT_PREFIX_PATH=$(VENV)$${AMENT_PREFIX_PATH:+:$$AMENT_PREFIX_PATH} \
            CMAKE_PREFIX_PATH=$(VENV)$${CMAKE_PREFIX_PATH:+:$$CMAKE_PREFIX_PATH}
 
-.PHONY: help setup test demo clean distclean
+.PHONY: help setup test demo bags clean distclean
 
 help:
-	@echo "make demo       set up if needed, start a plant and a controller, print what they exchange"
+	@echo "make demo       set up if needed, run the default scenario through ROS 2 in lockstep, print its metrics"
 	@echo "make test       set up if needed, run the whole test suite (TESTS=test/integration, PYTEST_ARGS='-k kill')"
+	@echo "make bags       regenerate the example bags in bags/ (real processes, recorded to MCAP)"
 	@echo "make setup      create/refresh .venv: wheels, upfc_ros_msgs, upfc_ros, ros2 launcher"
 	@echo "make clean      remove build outputs (build/, install/, log/, caches)"
 	@echo "make distclean  clean, and remove .venv"
@@ -27,6 +28,9 @@ test: setup
 
 demo: setup
 	@$(ROS_ENV) $(VENV)/bin/upfc-ros demo
+
+bags: setup
+	$(ROS_ENV) scripts/make_bags.sh
 
 clean:
 	rm -rf build install log .pytest_cache *.egg-info

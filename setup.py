@@ -19,6 +19,8 @@ node_executables = [
     'lead_lag_damper = upfc_ros.nodes.controller_node:lead_lag_damper',
     'backstepping_damper = upfc_ros.nodes.controller_node:backstepping_damper',
     'parameter_estimator = upfc_ros.nodes.controller_node:parameter_estimator',
+    'recorder = upfc_ros.nodes.recorder:main',
+    'replay = upfc_ros.nodes.replay:main',
     'probe_controller = upfc_ros.nodes.probe_controller:main',
 ]
 

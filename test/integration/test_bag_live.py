@@ -9,9 +9,7 @@ from __future__ import annotations
 
 import json
 import signal
-import sys
 import time
-from pathlib import Path
 
 import numpy as np
 import pytest

@@ -19,7 +19,8 @@ events the first/last sample):
   deviation from the first sample, ``peak`` and ``rms`` (phases in deg, modulation
   indices dimensionless);
 * per UPFC: ``peak_p_sr_pu`` (largest |P_SR| injected by the series converter),
-  ``prefault_line_flow_pu`` (|P_line| at ``t_first``) and their ratio in %;
+  ``prefault_line_flow_pu`` (|P_line| at the last sample before ``t_first``) and their
+  ratio in %;
   ``vdc_excursion_pu`` (largest |Vdc - Vdc(0)|) and in % of Vdc(0).
 """
 
@@ -73,7 +74,8 @@ def run_metrics(tr: Trajectory, band: float = 0.02) -> dict[str, Any]:
             "mode_sigma_per_s": mode.sigma if mode else None,
             "final_deg": float(y[-1]),
         }
-    k_first = int(np.searchsorted(t, t_first - 1e-12))
+    # the last sample before the first event (the sample at t_first already shows it)
+    k_pre = max(0, int(np.searchsorted(t, t_first - 1e-12)) - 1)
     upfcs: dict[str, Any] = {}
     for j, u in enumerate(tr.upfc_names):
         effort = {}
@@ -84,7 +86,7 @@ def run_metrics(tr: Trajectory, band: float = 0.02) -> dict[str, Any]:
             effort[ch] = {"unit": "deg" if ch.startswith("phi") else "1 (modulation index)",
                           "peak": float(np.max(np.abs(dev))), "rms": float(np.sqrt(np.mean(dev ** 2)))}
         p_sr = float(np.max(np.abs(tr.p_sr[:, j])))
-        flow = float(abs(tr.p_line[k_first, j]))
+        flow = float(abs(tr.p_line[k_pre, j]))
         vdc0 = float(tr.vdc[0, j])
         exc = float(np.max(np.abs(tr.vdc[:, j] - vdc0)))
         upfcs[u] = {

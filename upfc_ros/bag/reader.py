@@ -14,6 +14,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import struct
+
 import yaml
 from mcap.exceptions import McapError
 from mcap.records import Channel, Footer, Header, Message, Schema
@@ -147,8 +149,9 @@ def _read_file(f: Path, index: int, bag: Bag, qos: dict[str, Any]) -> None:
                     bag.topics[ch.topic].count += 1
                 elif isinstance(rec, Footer):
                     complete = True
-        except (McapError, EOFError, ValueError, OSError) as exc:
+        except (McapError, EOFError, ValueError, OSError, struct.error) as exc:
             error = f"{type(exc).__name__}: {exc}" if str(exc) else type(exc).__name__
+            error = "a record is cut off" if isinstance(exc, struct.error) else error
     if not complete:
         bag.warnings.append(f"{f}: truncated ({error}): the recording was cut short; the messages "
                             f"up to the last complete chunk were read. `upfc-ros bag reindex "

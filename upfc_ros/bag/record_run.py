@@ -1,19 +1,14 @@
 """Record one lockstep run of a scenario as ROS 2 processes: recorder, plant, controllers.
 
-Used by ``scripts/make_bags.sh`` (the example bags), the integration tests and the
-recorder benchmark, until ``upfc-ros launch SCENARIO --record BAG`` does the same.
+The test and benchmark harness behind ``scripts/make_bags.sh``, the bag integration
+tests and ``bench/bench_recorder.py``: the same processes as ``upfc-ros launch
+SCENARIO --record BAG`` (:func:`upfc_ros.commands.launch.graph_commands`), started as
+``python -m upfc_ros.nodes.<module>`` with their output in ``<logdir>/<name>.log`` and
+kept for the caller to inspect.
 
-Order matters for a bag that starts at step 0: the recorder starts first (it
-subscribes to the graph's topics at once), then the plant in lockstep mode with
-``--expect`` naming every controller, so that step 0 waits (re-publishing its state)
-until the controllers have joined; by then the recorder has matched the plant's
-publishers too (the controllers start only once the recorder has logged the plant's
-``/grid/state`` publisher). A scenario without controllers gets a ``parameter_estimator`` node
-(it sets no channel, so the trajectory is unchanged) as the participant step 0 waits
-for. ``--wait-estimate`` is not passed to the backstepping damper: with a decimation
-above 1 the estimate answering the previous plant step never comes, and the damper
-would wait 0.5 s at every state. The processes run as ``python -m upfc_ros.nodes.<module>``, each in its own
-process group, with their output in ``<logdir>/<name>.log``.
+Order matters for a bag that starts at step 0: the recorder starts first; the plant's
+step 0 waits (re-publishing its state) until every controller has answered and every
+process, the recorder included, subscribes to ``/grid/state``.
 """
 
 from __future__ import annotations
@@ -94,27 +89,19 @@ def wait_for_log(procs: Processes, name: str, text: str, timeout: float) -> None
 
 def start_scenario(procs: Processes, scenario: str, duration: float, decimation: int,
                    trajectory_out: str = "") -> list[str]:
-    """Start the plant (lockstep) and the scenario's controllers; return the controller names."""
+    """Start the scenario's controllers and its lockstep plant (the commands of
+    :func:`upfc_ros.commands.launch.graph_commands`; the recorder, when ``procs`` has
+    one, counts among the plant's subscribers); return the controller names."""
+    from upfc_ros.commands.launch import graph_commands
     from upfc_ros.scenario import load_scenario
 
     sc = load_scenario(scenario)
-    ctrls = [(c.type, c.name) for c in sc.controllers]
-    extra_est = not ctrls
-    if extra_est:
-        ctrls = [("parameter_estimator", "observer")]
-    plant_args = ["--scenario", scenario, "--mode", "lockstep", "--duration", str(duration),
-                  "--decimation", str(decimation), "--expect", ",".join(n for _, n in ctrls)]
-    if trajectory_out:
-        plant_args += ["--trajectory-out", trajectory_out]
-    procs.start("plant", "plant", *plant_args)
-    if "recorder" in procs.procs:
-        wait_for_log(procs, "recorder", "/grid/state (upfc_ros_msgs/msg/GridState): 1 publisher", 60.0)
-    for typ, name in ctrls:
-        if extra_est:
-            procs.start(name, typ, "--case", sc.case.name, "--name", name)
-        else:
-            procs.start(name, typ, "--scenario", scenario, "--controller", name)
-    return [n for _, n in ctrls]
+    cmds = graph_commands(sc, "lockstep", duration, decimation, trajectory_out,
+                          record="recorder" in procs.procs)
+    for name, exe, args in cmds:
+        if exe != "recorder":
+            procs.start(name, exe, *args)
+    return [c.name for c in sc.controllers]
 
 
 def record_scenario(scenario: str, bagdir: Path, duration: float, decimation: int = 10,
@@ -135,6 +122,10 @@ def record_scenario(scenario: str, bagdir: Path, duration: float, decimation: in
             time.sleep(0.1)
         if procs.procs["plant"].returncode != 0:
             raise RuntimeError(f"plant exited with {procs.procs['plant'].returncode}:\n{procs.log('plant')[-3000:]}")
+        if "startup: no answer from" in procs.log("plant"):
+            raise RuntimeError(f"the controllers {names} did not reach the plant before its startup "
+                               f"timeout (DDS discovery); the run did not start at step 0:\n"
+                               f"{procs.log('plant')[-3000:]}")
         time.sleep(0.5)  # the last messages in flight reach the recorder
         for n in names:
             procs.signal(n)

@@ -73,6 +73,31 @@ def stop(procs: list[subprocess.Popen], timeout: float = 10.0) -> None:
             p.wait()
 
 
+def graph_commands(sc, mode: str, duration: float, decimation: int, trajectory_out: str = "",
+                   record: bool = False) -> list[tuple[str, str, list[str]]]:
+    """``(name, executable, args)`` of each process of the scenario's graph, in start order:
+    the recorder (if ``record``), the controllers, then the plant, whose step 0 waits for
+    every controller's answer and for every process to subscribe to ``/grid/state``. The
+    one place that knows how a scenario becomes processes (``launch``, the bag tools)."""
+    has_estimator = any(c.type == "parameter_estimator" for c in sc.controllers)
+    out: list[tuple[str, str, list[str]]] = []
+    if record:
+        out.append(("recorder", "recorder", []))  # the caller adds --output
+    for c in sc.controllers:
+        args = ["--scenario", sc.source_file, "--controller", c.name]
+        if has_estimator and c.type != "parameter_estimator":
+            args.append("--wait-estimate")
+        out.append((c.name, c.type, args))
+    plant = ["--scenario", sc.source_file, "--mode", mode, "--duration", str(duration),
+             "--decimation", str(decimation), "--min-subscribers", str(len(out))]
+    if sc.controllers:
+        plant += ["--expect", ",".join(c.name for c in sc.controllers)]
+    if trajectory_out:
+        plant += ["--trajectory-out", trajectory_out]
+    out.append(("plant", "plant", plant))
+    return out
+
+
 def run(args: argparse.Namespace) -> int:
     from ..grid import CaseError
     from ..grid.trajectory import Trajectory
@@ -92,27 +117,15 @@ def run(args: argparse.Namespace) -> int:
     traj_path = out / f"{sc.name}.{args.mode}.npz"
     traj_path.unlink(missing_ok=True)
     duration = args.duration or sc.duration
-    has_estimator = any(c.type == "parameter_estimator" for c in sc.controllers)
-    procs: dict[str, subprocess.Popen] = {}
-    listeners = 0
     print(f"upfc-ros launch: {sc.name} ({sc.case.name}), {duration:g} s of sim time, mode {args.mode}, "
           f"{len(sc.controllers)} controller(s); logs in {logdir}", flush=True)
-    if args.record:
-        procs["recorder"] = _start(ros2_run("recorder") + ["--output", args.record], logdir / "recorder.log")
-        listeners += 1
-    for c in sc.controllers:
-        cmd = ros2_run(c.type) + ["--scenario", sc.source_file, "--controller", c.name]
-        if has_estimator and c.type != "parameter_estimator":
-            cmd.append("--wait-estimate")
-        procs[c.name] = _start(cmd, logdir / f"{c.name}.log")
-        listeners += 1
-    expect = ",".join(c.name for c in sc.controllers)
-    plant_cmd = ros2_run("plant") + [
-        "--scenario", sc.source_file, "--mode", args.mode, "--duration", str(duration),
-        "--decimation", str(args.decimation), "--trajectory-out", str(traj_path),
-        "--min-subscribers", str(listeners)] + (["--expect", expect] if expect else [])
+    procs: dict[str, subprocess.Popen] = {}
     t0 = time.monotonic()
-    procs["plant"] = _start(plant_cmd, logdir / "plant.log")
+    for pname, exe, pargs in graph_commands(sc, args.mode, duration, args.decimation, str(traj_path),
+                                            record=bool(args.record)):
+        if exe == "recorder":
+            pargs = ["--output", args.record]
+        procs[pname] = _start(ros2_run(exe) + pargs, logdir / f"{pname}.log")
     status = 0
     reported: set[str] = set()
     try:

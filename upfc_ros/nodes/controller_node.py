@@ -11,9 +11,9 @@ bumplessly at ``start_time`` (sim s, from the message stamps) by ``reset`` from 
 applied command in the state, stops answering with values after ``stop_time``.
 
 Estimates travel on ``/upfc/estimate``; references on ``/upfc/reference``. A damper
-applies the estimate that answered step ``k`` just before it processes state
-``k + 1`` (the order of :mod:`upfc_ros.control.loop`); with ``--wait-estimate`` it
-waits for that estimate once it has seen one (exact lockstep equivalence).
+applies the estimate that answered a state just before it processes the next one (the
+order of :mod:`upfc_ros.control.loop`); with ``--wait-estimate`` it waits for that
+estimate once it has seen one (exact lockstep equivalence).
 """
 
 from __future__ import annotations
@@ -159,8 +159,8 @@ def make_node(kind: str, o: argparse.Namespace):
         @guarded
         def on_watchdog(self) -> None:
             if self.pending and time.monotonic() - self.pending_since > 0.5:
-                self.get_logger().warning("estimate for the previous step missing after 0.5 s; going on")
-                self.last_estimate_step = int(self.pending[0].step) - 1
+                self.get_logger().warning("estimate for the previous state missing after 0.5 s; going on")
+                self.last_estimate_step = self.last_step
                 self._drain()
 
         def _drain(self) -> None:
@@ -171,8 +171,8 @@ def make_node(kind: str, o: argparse.Namespace):
                     self.ctrl.on_estimate(item[1])
                     self.last_estimate_step = max(self.last_estimate_step, item[0])
                 self.early_estimates = [e for e in self.early_estimates if e[0] >= k]
-                if self.wait_estimate and self.last_estimate_step >= 0 and self.last_estimate_step < k - 1:
-                    return  # the estimate answering k-1 is still on its way
+                if self.wait_estimate and 0 <= self.last_estimate_step < self.last_step:
+                    return  # the estimate answering the previous state is still on its way
                 self.pending.pop(0)
                 self.pending_since = time.monotonic()
                 if k > self.last_step:

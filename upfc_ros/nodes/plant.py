@@ -80,6 +80,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def make_node(o: argparse.Namespace):
+    from rclpy.duration import Duration
     from rclpy.node import Node
     from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
@@ -275,6 +276,8 @@ def make_node(o: argparse.Namespace):
             return t_anchor, k_anchor
 
         def _finish(self) -> None:
+            for pub in (self.state_pub, self.event_pub):  # let slow subscribers (a recorder) catch up
+                pub.wait_for_all_acked(Duration(seconds=2.0))
             if self.traj_out and self.snaps:
                 tr = self._Trajectory.from_snapshots(
                     self.snaps, events=[e.to_dict() for e in self.sim.log],

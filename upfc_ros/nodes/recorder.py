@@ -13,9 +13,10 @@ exists: a plant started after the recorder loses no message to discovery delay.
 Drops are counted per publisher from the DDS publication sequence numbers: a gap
 between two messages received from one publisher is a message the recorder missed.
 A line with messages written and dropped is logged every ``--report-period`` s and
-printed at the end. It spins the default executor: the ``EventsExecutor`` of rclpy
-9.1.2 fails (``SystemError``) on raw subscriptions whose callback takes the message
-info, which carries the receive time and sequence numbers. SIGINT or SIGTERM finish the bag (MCAP summary and footer,
+printed at the end. Messages are taken in bulk after each wake of the executor
+(:meth:`Recorder.drain`) rather than one callback per message; the ``EventsExecutor`` of
+rclpy 9.1.2 is not an option: it fails (``SystemError``) on raw subscriptions whose
+callback takes the message info, which carries the receive time and sequence numbers. SIGINT or SIGTERM finish the bag (MCAP summary and footer,
 ``metadata.yaml``); the open chunk is flushed every ``--flush-period`` s so that after
 a SIGKILL the messages up to the last flush can be read back (``upfc-ros bag reindex``).
 """
@@ -214,6 +215,23 @@ def make_node(o: argparse.Namespace, writer):
                 self.get_logger().error(f"{topic}: message not written: {exc!r}",
                                         throttle_duration_sec=1.0)
 
+        def drain(self) -> int:
+            """Take every message waiting in every subscription (no executor overhead per
+            message: several times the rate of one callback per message)."""
+            n = 0
+            for topic, (_, sub, _) in list(self.subs.items()):
+                while True:
+                    try:
+                        with sub.handle:
+                            got = sub.handle.take_message(sub.msg_type, True)
+                    except Exception:  # noqa: BLE001 - destroyed while re-subscribing
+                        break
+                    if got is None:
+                        break
+                    self.on_message(topic, got[0], got[1])
+                    n += 1
+            return n
+
         @guarded
         def flush(self) -> None:
             if not self.failed:
@@ -246,7 +264,7 @@ def main(argv=None) -> int:
         return 2
 
     import rclpy
-    from rclpy.executors import ExternalShutdownException
+    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
     from rclpy.signals import SignalHandlerOptions
 
     rclpy.init(args=list(ros_argv), signal_handler_options=SignalHandlerOptions.ALL)
@@ -254,7 +272,11 @@ def main(argv=None) -> int:
     status = 0
     try:
         node = make_node(options, writer)
-        rclpy.spin(node)
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=0.05)   # timers, and one message that woke it
+            node.drain()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -1,0 +1,76 @@
+"""Recorder throughput: a realtime plant publishing /grid/state at 1 kHz (decimation 1)
+with an AC/DC regulator answering every state on /upfc/command at 1 kHz, recorded for
+``--duration`` s (default 60), ``--runs`` times (default 3). Prints per run the messages
+written, the messages dropped (DDS sequence gaps, the recorder's count), the states
+missing between the first and last recorded, the message rate, the bag size, and the
+medians. A figure, not a timed test:  python bench/bench_recorder.py [--duration 60]
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import statistics
+import tempfile
+import time
+from pathlib import Path
+
+from upfc_ros.bag.analysis import trajectory_from_bag
+from upfc_ros.bag.reader import open_bag
+from upfc_ros.bag.record_run import Processes, wait_for_log
+
+
+def one_run(root: Path, duration: float) -> dict:
+    procs = Processes(root / "logs")
+    bag = root / "bag"
+    try:
+        procs.start("recorder", "recorder", "--output", str(bag))
+        wait_for_log(procs, "recorder", "recording into", 30.0)
+        procs.start("plant", "plant", "--case", "two_machine", "--mode", "realtime", "--decimation", "1",
+                    "--duration", str(duration))
+        wait_for_log(procs, "recorder", "/grid/state (upfc_ros_msgs/msg/GridState): 1 publisher", 60.0)
+        procs.start("regulator", "ac_dc_regulator", "--case", "two_machine", "--name", "regulator")
+        while procs.procs["plant"].poll() is None:
+            time.sleep(0.2)
+        time.sleep(1.0)
+        procs.signal("regulator")
+        procs.signal("recorder")
+    finally:
+        procs.stop_all()
+    final = procs.log("recorder").strip().splitlines()[-1]
+    dropped = int(re.search(r"(\d+) dropped", final).group(1))
+    b = open_bag(bag)
+    tr = trajectory_from_bag(b).trajectory
+    span = int(tr.step[-1] - tr.step[0]) + 1
+    counts = {t: i.count for t, i in b.topics.items()}
+    wall = (b.end_ns - b.start_ns) / 1e9
+    plant_line = [l for l in procs.log("plant").splitlines() if "real-time factor" in l]
+    return {"messages": len(b.messages), "dropped": dropped, "missing_states": span - len(tr),
+            "states": counts.get("/grid/state", 0), "commands": counts.get("/upfc/command", 0),
+            "rate": len(b.messages) / wall, "mb": sum(f.stat().st_size for f in bag.iterdir()) / 1e6,
+            "plant": plant_line[-1].split("]: ")[-1] if plant_line else "?"}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("--duration", type=float, default=60.0, help="s of recording per run (default 60)")
+    ap.add_argument("--runs", type=int, default=3, help="runs (default 3)")
+    a = ap.parse_args()
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    os.environ.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 50))
+    rows = []
+    for k in range(a.runs):
+        with tempfile.TemporaryDirectory(prefix="bench_recorder_") as d:
+            r = one_run(Path(d), a.duration)
+        rows.append(r)
+        print(f"run {k + 1}: {r['messages']} messages ({r['states']} states, {r['commands']} commands) "
+              f"at {r['rate']:.0f} msg/s, {r['dropped']} dropped, {r['missing_states']} states missing, "
+              f"{r['mb']:.2f} MB; plant: {r['plant']}", flush=True)
+    med = {k: statistics.median(r[k] for r in rows) for k in ("messages", "rate", "dropped", "missing_states", "mb")}
+    print(f"median of {a.runs} runs of {a.duration:g} s: {med['messages']:.0f} messages at {med['rate']:.0f} msg/s, "
+          f"{med['dropped']:.0f} dropped, {med['missing_states']:.0f} states missing, {med['mb']:.2f} MB "
+          f"({med['mb'] / a.duration * 60:.1f} MB per minute)")
+
+
+if __name__ == "__main__":
+    main()
