@@ -173,4 +173,16 @@ case ":${CMAKE_PREFIX_PATH:-}:" in *":$VIRTUAL_ENV:"*) ;; *)
 SH
 fi
 
+# --- 7. compile the Numba kernel once (cached in upfc_ros/grid/__pycache__) -----------
+# Every node process would otherwise compile it on its first step (10-20 s on 2 cores).
+KERNEL_HASH="$(hash_files upfc_ros/grid/kernel.py)"
+if stamp_ok kernel "$KERNEL_HASH" && ls upfc_ros/grid/__pycache__/kernel.*.nbi >/dev/null 2>&1; then
+    say "numba kernel cache up to date"
+else
+    say "compiling the numba kernel (once)"
+    "$VPY" -c 'from upfc_ros.grid import Simulator; s = Simulator("two_machine"); s.step(1); s.advance_frozen(2); s.snapshot(); s.f(s.x, s.cmd)' \
+        || die "the grid kernel does not compile; see above"
+    stamp_set kernel "$KERNEL_HASH"
+fi
+
 say "done: . .venv/bin/activate && ros2 run upfc_ros plant --help"

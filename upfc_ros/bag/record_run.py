@@ -6,9 +6,10 @@ SCENARIO --record BAG`` (:func:`upfc_ros.commands.launch.graph_commands`), start
 ``python -m upfc_ros.nodes.<module>`` with their output in ``<logdir>/<name>.log`` and
 kept for the caller to inspect.
 
-Order matters for a bag that starts at step 0: the recorder starts first; the plant's
-step 0 waits (re-publishing its state) until every controller has answered and every
-process, the recorder included, subscribes to ``/grid/state``.
+Order matters for a bag that starts at step 0 and holds every command: the recorder
+starts first, then the plant, and the controllers once the recorder has seen the
+plant's ``/grid/state`` publisher; the plant's step 0 waits (re-publishing its state)
+until every controller has answered and every process subscribes to ``/grid/state``.
 """
 
 from __future__ import annotations
@@ -92,13 +93,18 @@ def start_scenario(procs: Processes, scenario: str, duration: float, decimation:
     """Start the scenario's controllers and its lockstep plant (the commands of
     :func:`upfc_ros.commands.launch.graph_commands`; the recorder, when ``procs`` has
     one, counts among the plant's subscribers); return the controller names."""
-    from upfc_ros.commands.launch import graph_commands
+    from upfc_ros.commands.launch import RECORDER_SEES_PLANT, graph_commands
     from upfc_ros.scenario import load_scenario
 
     sc = load_scenario(scenario)
-    cmds = graph_commands(sc, "lockstep", duration, decimation, trajectory_out,
-                          record="recorder" in procs.procs)
-    for name, exe, args in cmds:
+    recording = "recorder" in procs.procs
+    cmds = {name: (exe, args) for name, exe, args in
+            graph_commands(sc, "lockstep", duration, decimation, trajectory_out, record=recording)}
+    exe, args = cmds.pop("plant")
+    procs.start("plant", exe, *args)
+    if recording:  # the recorder sees the plant before the controllers come up
+        wait_for_log(procs, "recorder", RECORDER_SEES_PLANT, 60.0)
+    for name, (exe, args) in cmds.items():
         if exe != "recorder":
             procs.start(name, exe, *args)
     return [c.name for c in sc.controllers]

@@ -56,6 +56,18 @@ def _start(cmd: list[str], log_path: Path) -> subprocess.Popen:
     return subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
 
 
+RECORDER_SEES_PLANT = "/grid/state (upfc_ros_msgs/msg/GridState): 1 publisher"
+
+
+def _wait_for_text(path: Path, text: str, timeout: float) -> None:
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if path.exists() and text in path.read_text(errors="replace"):
+            return
+        time.sleep(0.05)
+    raise SystemExit(f"upfc-ros launch: {path.stem} did not log {text!r} within {timeout:g} s; see {path}")
+
+
 def stop(procs: list[subprocess.Popen], timeout: float = 10.0) -> None:
     """SIGINT every process group, then SIGKILL what is still alive after ``timeout``."""
     for p in procs:
@@ -121,11 +133,16 @@ def run(args: argparse.Namespace) -> int:
           f"{len(sc.controllers)} controller(s); logs in {logdir}", flush=True)
     procs: dict[str, subprocess.Popen] = {}
     t0 = time.monotonic()
-    for pname, exe, pargs in graph_commands(sc, args.mode, duration, args.decimation, str(traj_path),
-                                            record=bool(args.record)):
+    cmds = graph_commands(sc, args.mode, duration, args.decimation, str(traj_path), record=bool(args.record))
+    # recorder, plant, then the controllers: once the recorder has seen the plant, it
+    # also subscribes to the controllers' topics before their first command
+    cmds.sort(key=lambda c: {"recorder": 0, "plant": 1}.get(c[0], 2))
+    for pname, exe, pargs in cmds:
         if exe == "recorder":
             pargs = ["--output", args.record]
         procs[pname] = _start(ros2_run(exe) + pargs, logdir / f"{pname}.log")
+        if pname == "plant" and args.record:
+            _wait_for_text(logdir / "recorder.log", RECORDER_SEES_PLANT, 60.0)
     status = 0
     reported: set[str] = set()
     try:

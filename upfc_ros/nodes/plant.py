@@ -36,6 +36,7 @@ from __future__ import annotations
 import argparse
 import collections
 import math
+import os
 import sys
 import threading
 import time
@@ -74,6 +75,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="reject commands answering a step older than this (default 1000)")
     p.add_argument("--max-lag", type=float, default=0.1,
                    help="realtime: re-anchor the schedule when this many s behind (default 0.1)")
+    p.add_argument("--rt-priority", type=int, default=50,
+                   help="realtime: SCHED_FIFO priority of the stepping thread, 0 = normal scheduling (default 50)")
     p.add_argument("--trajectory-out", default="", help="write the published snapshots to this .npz at the end")
     p.add_argument("--no-clock", action="store_true", help="do not publish /clock")
     return p
@@ -114,6 +117,7 @@ def make_node(o: argparse.Namespace):
             self.duration = float(par("duration", o.duration))
             self.max_lag = float(par("max_lag", o.max_lag))
             self.traj_out = str(par("trajectory_out", o.trajectory_out))
+            self.rt_priority = int(par("rt_priority", o.rt_priority))
             self.publish_clock = not bool(par("no_clock", o.no_clock))
             if self.decimation < 1:
                 raise ValueError("parameter decimation must be >= 1")
@@ -124,6 +128,7 @@ def make_node(o: argparse.Namespace):
             else:
                 self.sim = Simulator(load_case(case_name))
                 self.label = f"case {self.sim.case.name}"
+            Simulator(self.sim.case).step(1)  # compile (or load) the kernel before announcing "up"
             c = self.sim.case
             self.arb = ChannelArbiter(c, self.sim.cmd0, self.sim.dt, self.hold_time,
                                       int(par("max_age_steps", o.max_age_steps)))
@@ -199,7 +204,20 @@ def make_node(o: argparse.Namespace):
                     return
                 time.sleep(0.05)
 
+        def _realtime_priority(self) -> None:
+            """Realtime mode: run the stepping thread under SCHED_FIFO so that it wakes on
+            time even when controllers keep every core busy; without the privilege, say so
+            and go on at normal priority."""
+            if self.mode != "realtime" or self.rt_priority <= 0:
+                return
+            try:
+                os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(self.rt_priority))
+            except (PermissionError, OSError, AttributeError) as exc:
+                self.get_logger().warning(f"no SCHED_FIFO priority {self.rt_priority} ({exc}); "
+                                          "stepping at normal priority")
+
         def _loop(self) -> None:
+            self._realtime_priority()
             self._wait_for_subscribers()
             sim, dt = self.sim, self.sim.dt
             n_end = int(round(self.duration / dt)) if self.duration > 0 else None
@@ -277,7 +295,10 @@ def make_node(o: argparse.Namespace):
 
         def _finish(self) -> None:
             for pub in (self.state_pub, self.event_pub):  # let slow subscribers (a recorder) catch up
-                pub.wait_for_all_acked(Duration(seconds=2.0))
+                try:
+                    pub.wait_for_all_acked(Duration(seconds=2.0))
+                except Exception:  # noqa: BLE001 - after a signal the context is gone: nothing to wait for
+                    break
             if self.traj_out and self.snaps:
                 tr = self._Trajectory.from_snapshots(
                     self.snaps, events=[e.to_dict() for e in self.sim.log],
