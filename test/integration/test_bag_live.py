@@ -20,7 +20,9 @@ from upfc_ros.bag.typedefs import message_definition, type_hash
 
 pytestmark = pytest.mark.ros
 
-SCENARIO, DURATION, DECIMATION = "two_machine_fault", 2.0, 10
+# The default scenario (every controller type publishes), every step: through lockstep
+# the run equals the in-process one, so the bag's metrics can be compared with it.
+SCENARIO, DURATION, DECIMATION = "two_machine_hybrid", 1.0, 1
 UPFC_TOPICS = {"/grid/state": "upfc_ros_msgs/msg/GridState",
                "/grid/executed_events": "upfc_ros_msgs/msg/GridEvent",
                "/grid/diagnostics": "upfc_ros_msgs/msg/PlantDiagnostics",
@@ -135,7 +137,7 @@ def test_metrics_from_the_bag_equal_those_of_the_in_process_run(live):
     import dataclasses
 
     from_bag = run_metrics(trajectory_from_bag(open_bag(live["bag"])).trajectory)
-    sc = dataclasses.replace(load_scenario(SCENARIO), duration=DURATION)
+    sc = dataclasses.replace(load_scenario(SCENARIO), duration=DURATION, decimation=DECIMATION)
     in_process = run_metrics(run_scenario(sc).trajectory)
     plant_own = run_metrics(live["plant"])
     for other in (in_process, plant_own):
@@ -144,7 +146,7 @@ def test_metrics_from_the_bag_equal_those_of_the_in_process_run(live):
                  {k: v for k, v in other.items() if k not in drop})
     g = from_bag["angles"]["G1-G2"]
     assert g["first_swing_deg"] < -5 and 0.65 < g["first_swing_time_s"] < 1.2
-    assert g["damping_ratio"] is not None and 0 < g["damping_ratio"] < 0.2
+    assert g["damping_ratio"] is not None and g["damping_ratio"] > 0.5  # the hybrid damper (docs/controllers.md: 0.95)
     assert [e["kind"] for e in from_bag["events"]] == ["fault", "clear"]
 
 
