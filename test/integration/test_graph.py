@@ -136,7 +136,7 @@ def test_live_swap_moves_ownership_bumplessly(ros_procs, ros_node, tmp_path):
     ros_node.spin_until(lambda: lis.last_step >= 6000, 10, "the last state")
     log = ros_procs.log(plant)
     drop = re.search(r"lockstep: dropped lead_lag at step (\d+)", log)
-    assert drop and int(drop.group(1)) > swap_step
+    assert drop and int(drop.group(1)) >= swap_step  # at the swap step if killed before answering it
     steps, m_sr = lis.series("m_sr")
     _, phi = lis.series("phi_sr")
     assert steps.tolist() == list(range(6001)), "the plant published every step"
