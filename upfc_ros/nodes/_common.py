@@ -78,3 +78,19 @@ def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
                 pass
         rclpy.try_shutdown()
     return status
+
+
+def realtime_priority(priority: int) -> str:
+    """Run the calling thread under SCHED_FIFO at ``priority`` (0: leave it alone), so
+    that it wakes on time when every core is busy (the plant's stepping thread; giving
+    the controllers' threads FIFO too was measured worse: they then starve the plant's
+    command-handling thread). Returns a warning text when the
+    privilege is missing (the thread then keeps normal scheduling), else ``""``."""
+    import os
+    if priority <= 0:
+        return ""
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except (PermissionError, OSError, AttributeError) as exc:
+        return f"no SCHED_FIFO priority {priority} ({exc}); normal scheduling"
+    return ""

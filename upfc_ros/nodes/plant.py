@@ -36,14 +36,13 @@ from __future__ import annotations
 import argparse
 import collections
 import math
-import os
 import sys
 import threading
 import time
 
 import numpy as np
 
-from upfc_ros.nodes._common import guarded, parse_node_args, spin_node
+from upfc_ros.nodes._common import guarded, parse_node_args, realtime_priority, spin_node
 
 NODE_NAME = "plant"
 
@@ -208,13 +207,10 @@ def make_node(o: argparse.Namespace):
             """Realtime mode: run the stepping thread under SCHED_FIFO so that it wakes on
             time even when controllers keep every core busy; without the privilege, say so
             and go on at normal priority."""
-            if self.mode != "realtime" or self.rt_priority <= 0:
-                return
-            try:
-                os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(self.rt_priority))
-            except (PermissionError, OSError, AttributeError) as exc:
-                self.get_logger().warning(f"no SCHED_FIFO priority {self.rt_priority} ({exc}); "
-                                          "stepping at normal priority")
+            if self.mode == "realtime":
+                warning = realtime_priority(self.rt_priority)
+                if warning:
+                    self.get_logger().warning(warning)
 
         def _loop(self) -> None:
             self._realtime_priority()
