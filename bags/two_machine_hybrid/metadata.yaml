@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 8991306343
+    nanoseconds: 8989456102
   starting_time:
-    nanoseconds_since_epoch: 1797135960211687707
-  message_count: 6075
+    nanoseconds_since_epoch: 1797138552828959614
+  message_count: 6057
   topics_with_message_count:
   - topic_metadata:
       name: /rosout
@@ -28,7 +28,66 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_e28ce254ca8abc06abf92773b74602cdbf116ed34fbaf294fb9f81da9f318eac
-    message_count: 43
+    message_count: 40
+  - topic_metadata:
+      name: /parameter_events
+      type: rcl_interfaces/msg/ParameterEvent
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: unknown
+        depth: 0
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      - history: unknown
+        depth: 0
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_043e627780fcad87a22d225bc2a037361dba713fca6a6b9f4b869a5aa0393204
+    message_count: 1
+  - topic_metadata:
+      name: /grid/diagnostics
+      type: upfc_ros_msgs/msg/PlantDiagnostics
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: unknown
+        depth: 0
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_29d495829aab26c981ef5194d52b0e8d1e58198432de218a2c1886eb5a135e2c
+    message_count: 6
   - topic_metadata:
       name: /clock
       type: rosgraph_msgs/msg/Clock
@@ -72,10 +131,10 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_45ec9ff0f10ecf3e81f422b20eb1209bc12843d86b681c57d7ccf0fd2c658330
-    message_count: 1019
+    message_count: 1003
   - topic_metadata:
-      name: /grid/diagnostics
-      type: upfc_ros_msgs/msg/PlantDiagnostics
+      name: /upfc/command
+      type: upfc_ros_msgs/msg/UpfcCommand
       serialization_format: cdr
       offered_qos_profiles:
       - history: unknown
@@ -93,13 +152,6 @@ rosbag2_bagfile_information:
           sec: 9223372036
           nsec: 854775807
         avoid_ros_namespace_conventions: false
-      type_description_hash: RIHS01_29d495829aab26c981ef5194d52b0e8d1e58198432de218a2c1886eb5a135e2c
-    message_count: 6
-  - topic_metadata:
-      name: /upfc/command
-      type: upfc_ros_msgs/msg/UpfcCommand
-      serialization_format: cdr
-      offered_qos_profiles:
       - history: unknown
         depth: 0
         reliability: reliable
@@ -213,9 +265,9 @@ rosbag2_bagfile_information:
   files:
   - path: two_machine_hybrid_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797135960211687707
+      nanoseconds_since_epoch: 1797138552828959614
     duration:
-      nanoseconds: 8991306343
-    message_count: 6075
+      nanoseconds: 8989456102
+    message_count: 6057
   custom_data: null
   ros_distro: kilted

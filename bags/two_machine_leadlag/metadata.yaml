@@ -2,10 +2,10 @@ rosbag2_bagfile_information:
   version: 9
   storage_identifier: mcap
   duration:
-    nanoseconds: 6489238975
+    nanoseconds: 7989532254
   starting_time:
-    nanoseconds_since_epoch: 1797135951877965229
-  message_count: 4058
+    nanoseconds_since_epoch: 1797138543558437430
+  message_count: 3527
   topics_with_message_count:
   - topic_metadata:
       name: /rosout
@@ -28,7 +28,66 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_e28ce254ca8abc06abf92773b74602cdbf116ed34fbaf294fb9f81da9f318eac
-    message_count: 29
+    message_count: 34
+  - topic_metadata:
+      name: /parameter_events
+      type: rcl_interfaces/msg/ParameterEvent
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: unknown
+        depth: 0
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      - history: unknown
+        depth: 0
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_043e627780fcad87a22d225bc2a037361dba713fca6a6b9f4b869a5aa0393204
+    message_count: 1
+  - topic_metadata:
+      name: /grid/diagnostics
+      type: upfc_ros_msgs/msg/PlantDiagnostics
+      serialization_format: cdr
+      offered_qos_profiles:
+      - history: unknown
+        depth: 0
+        reliability: reliable
+        durability: volatile
+        deadline:
+          sec: 9223372036
+          nsec: 854775807
+        lifespan:
+          sec: 9223372036
+          nsec: 854775807
+        liveliness: automatic
+        liveliness_lease_duration:
+          sec: 9223372036
+          nsec: 854775807
+        avoid_ros_namespace_conventions: false
+      type_description_hash: RIHS01_29d495829aab26c981ef5194d52b0e8d1e58198432de218a2c1886eb5a135e2c
+    message_count: 3
   - topic_metadata:
       name: /grid/state
       type: upfc_ros_msgs/msg/GridState
@@ -50,7 +109,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_45ec9ff0f10ecf3e81f422b20eb1209bc12843d86b681c57d7ccf0fd2c658330
-    message_count: 1019
+    message_count: 1003
   - topic_metadata:
       name: /clock
       type: rosgraph_msgs/msg/Clock
@@ -74,28 +133,6 @@ rosbag2_bagfile_information:
       type_description_hash: RIHS01_692f7a66e93a3c83e71765d033b60349ba68023a8c689a79e48078bcb5c58564
     message_count: 1001
   - topic_metadata:
-      name: /grid/diagnostics
-      type: upfc_ros_msgs/msg/PlantDiagnostics
-      serialization_format: cdr
-      offered_qos_profiles:
-      - history: unknown
-        depth: 0
-        reliability: reliable
-        durability: volatile
-        deadline:
-          sec: 9223372036
-          nsec: 854775807
-        lifespan:
-          sec: 9223372036
-          nsec: 854775807
-        liveliness: automatic
-        liveliness_lease_duration:
-          sec: 9223372036
-          nsec: 854775807
-        avoid_ros_namespace_conventions: false
-      type_description_hash: RIHS01_29d495829aab26c981ef5194d52b0e8d1e58198432de218a2c1886eb5a135e2c
-    message_count: 5
-  - topic_metadata:
       name: /upfc/command
       type: upfc_ros_msgs/msg/UpfcCommand
       serialization_format: cdr
@@ -116,7 +153,7 @@ rosbag2_bagfile_information:
           nsec: 854775807
         avoid_ros_namespace_conventions: false
       type_description_hash: RIHS01_5817eabd0736c5231e3074586a7dbd5bed6c279e4ec7a99efa17dfd9f6207ddb
-    message_count: 2002
+    message_count: 1483
   - topic_metadata:
       name: /grid/executed_events
       type: upfc_ros_msgs/msg/GridEvent
@@ -146,9 +183,9 @@ rosbag2_bagfile_information:
   files:
   - path: two_machine_leadlag_0.mcap
     starting_time:
-      nanoseconds_since_epoch: 1797135951877965229
+      nanoseconds_since_epoch: 1797138543558437430
     duration:
-      nanoseconds: 6489238975
-    message_count: 4058
+      nanoseconds: 7989532254
+    message_count: 3527
   custom_data: null
   ros_distro: kilted
