@@ -81,6 +81,17 @@ def load_scenario(name_or_path: str | Path) -> Scenario:
     return parse_scenario(*read_config(name_or_path, SCENARIO_DIR, "scenario"))
 
 
+def _mapping(src: str, key: str, raw: Any, allowed: set[str]) -> Mapping[str, Any]:
+    """``raw`` as a mapping with only ``allowed`` keys, else a CaseError naming the key."""
+    if not isinstance(raw, Mapping):
+        raise CaseError(src, key, "expected a mapping")
+    for k in raw:
+        if k not in allowed:
+            raise CaseError(src, f"{key}.{k}" if key else str(k),
+                            f"unknown key; allowed keys are {', '.join(sorted(allowed))}")
+    return raw
+
+
 def _num(src: str, key: str, raw: Any, *, gt: float | None = None) -> float:
     if isinstance(raw, bool) or not isinstance(raw, (int, float)) or not math.isfinite(raw):
         raise CaseError(src, key, f"expected a finite number, got {raw!r}")
@@ -101,13 +112,7 @@ def parse_scenario(data: Any, source: str = "<dict>") -> Scenario:
     if not case_ref.is_absolute() and case_ref.suffix in (".yaml", ".yml"):
         case_ref = Path(source).parent / case_ref
     case = load_case(case_ref if case_ref.suffix else str(data["case"]))
-    ov = data.get("case_overrides") or {}
-    if not isinstance(ov, Mapping):
-        raise CaseError(source, "case_overrides", "expected a mapping")
-    for k in ov:
-        if k not in _OVERRIDES:
-            raise CaseError(source, f"case_overrides.{k}",
-                            f"unknown key; allowed keys are {', '.join(sorted(_OVERRIDES))}")
+    ov = _mapping(source, "case_overrides", data.get("case_overrides") or {}, _OVERRIDES)
     if "f0_hz" in ov:
         case = case.with_changes(f0_hz=_num(source, "case_overrides.f0_hz", ov["f0_hz"], gt=0))
     if "dt" in ov:
@@ -132,11 +137,7 @@ def parse_scenario(data: Any, source: str = "<dict>") -> Scenario:
     refs = []
     for i, r in enumerate(data.get("references") or []):
         key = f"references[{i}]"
-        if not isinstance(r, Mapping):
-            raise CaseError(source, key, "expected a mapping")
-        for k in r:
-            if k not in _REF:
-                raise CaseError(source, f"{key}.{k}", f"unknown key; allowed keys are {', '.join(sorted(_REF))}")
+        _mapping(source, key, r, _REF)
         dev = str(r.get("device", upfcs[0] if upfcs else ""))
         if dev not in upfcs:
             raise CaseError(source, f"{key}.device", f"no UPFC {dev!r} in case {case.name}")
@@ -149,11 +150,7 @@ def parse_scenario(data: Any, source: str = "<dict>") -> Scenario:
     names: set[str] = set()
     for i, c in enumerate(data.get("controllers") or []):
         key = f"controllers[{i}]"
-        if not isinstance(c, Mapping):
-            raise CaseError(source, key, "expected a mapping")
-        for k in c:
-            if k not in _CTRL:
-                raise CaseError(source, f"{key}.{k}", f"unknown key; allowed keys are {', '.join(sorted(_CTRL))}")
+        _mapping(source, key, c, _CTRL)
         if "type" not in c:
             raise CaseError(source, f"{key}.type", "missing value; name a controller type")
         name = str(c.get("name", c["type"]))
