@@ -44,26 +44,85 @@ def guarded(func: Callable) -> Callable:
     return wrapper
 
 
+class StopSignals:
+    """SIGINT and SIGTERM as a request to stop, not an exception.
+
+    rclpy's own handlers raise ``KeyboardInterrupt`` wherever the main thread happens to
+    be: inside a callback (the EventsExecutor then logs FATAL), or halfway through writing
+    an MCAP chunk (a recorder once left a chunk its index did not describe, and indexed
+    readers lost 8 messages). These handlers only set :attr:`requested`, which the loops
+    look at between callbacks (they spin in slices of at most ``SLICE`` s); a second
+    signal raises ``KeyboardInterrupt`` to get out of a stuck process."""
+
+    SLICE = 0.05  # s
+
+    def __init__(self) -> None:
+        self.requested = False
+
+    def install(self) -> None:
+        import signal
+        for sig in (signal.SIGINT, signal.SIGTERM):
+            signal.signal(sig, self._handle)
+
+    def _handle(self, signum, frame) -> None:
+        if self.requested:
+            raise KeyboardInterrupt
+        self.requested = True
+
+
+STOP = StopSignals()
+
+
+def init_ros(ros_argv: Sequence[str]) -> None:
+    """``rclpy.init`` with :data:`STOP` handling SIGINT/SIGTERM instead of rclpy, and
+    Fast DDS on UDP (loopback) unless ``FASTDDS_BUILTIN_TRANSPORTS`` says otherwise.
+
+    Why UDP: the graph is meant to survive SIGKILLed controllers, and with Fast DDS's
+    shared-memory transport a subscriber killed with ``kill -9`` can keep holding the
+    publisher's buffers and starve the other subscribers (eProsima/Fast-DDS#5469, open).
+    UDP delivers a private copy to each subscriber, so a dead one costs the others
+    nothing; the lockstep and real-time figures on this machine did not differ within
+    the noise (docs/graph.md)."""
+    import os
+
+    import rclpy
+    from rclpy.signals import SignalHandlerOptions
+    os.environ.setdefault("FASTDDS_BUILTIN_TRANSPORTS", "UDPv4")
+    STOP.install()
+    rclpy.init(args=list(ros_argv), signal_handler_options=SignalHandlerOptions.NO)
+
+
+def running() -> bool:
+    """Neither a stop signal nor a shutdown of the context."""
+    import rclpy
+    return not STOP.requested and rclpy.ok()
+
+
 def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
-    """Init rclpy, build the node, spin until SIGINT/SIGTERM; return an exit status."""
+    """Init rclpy, build the node, spin until SIGINT/SIGTERM; return an exit status.
+
+    A node with a ``drive(executor)`` method is handed the executor first and runs it
+    from its own loop (the lockstep plant: its stepping loop and its callbacks then share
+    one thread, with no hand-over between threads on the 1 ms path)."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.experimental import EventsExecutor
-    from rclpy.signals import SignalHandlerOptions
 
-    rclpy.init(args=list(ros_argv), signal_handler_options=SignalHandlerOptions.ALL)
+    init_ros(ros_argv)
     node = None
     status = 0
     try:
         node = make_node()
         # The EventsExecutor halves the DDS round trip (DESIGN.md: 0.22 vs 0.35 ms) but
-        # hangs if a callback raises: every callback of our nodes is @guarded.
-        # Its spin() also does not return when a signal shuts the context down, so spin
-        # in short slices and look.
+        # hangs if a callback raises: every callback of our nodes is @guarded. Spin in
+        # short slices and look for a stop signal in between.
         executor = EventsExecutor()
         executor.add_node(node)
-        while rclpy.ok():
-            executor.spin_once(timeout_sec=0.05)
+        drive = getattr(node, "drive", None)
+        if drive is not None:
+            drive(executor)  # the node runs the executor from its own loop (the plant)
+        while running():
+            executor.spin_once(timeout_sec=STOP.SLICE)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except Exception:  # noqa: BLE001

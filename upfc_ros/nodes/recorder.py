@@ -30,7 +30,7 @@ import sys
 import time
 from pathlib import Path
 
-from upfc_ros.nodes._common import guarded, parse_node_args
+from upfc_ros.nodes._common import STOP, guarded, init_ros, parse_node_args, running
 
 GRAPH_TOPICS = {
     "/clock": "rosgraph_msgs/msg/Clock",
@@ -265,17 +265,16 @@ def main(argv=None) -> int:
 
     import rclpy
     from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
-    from rclpy.signals import SignalHandlerOptions
 
-    rclpy.init(args=list(ros_argv), signal_handler_options=SignalHandlerOptions.ALL)
+    init_ros(ros_argv)  # a stop signal ends the loop between writes, never inside one
     node = None
     status = 0
     try:
         node = make_node(options, writer)
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        while rclpy.ok():
-            executor.spin_once(timeout_sec=0.05)   # timers, and one message that woke it
+        while running():
+            executor.spin_once(timeout_sec=STOP.SLICE)   # timers, and one message that woke it
             node.drain()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
