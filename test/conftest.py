@@ -166,7 +166,14 @@ class RosTestNode:
                 pytest.fail(f'timed out after {timeout} s waiting for {what}')
             if procs is not None:
                 procs()
-            self.executor.spin_once(timeout_sec=0.02)
+            self._spin_slice(0.02)
+
+    def _spin_slice(self, seconds: float):
+        """Run callbacks for ``seconds``: all that arrive, not one per predicate check (a
+        1 kHz topic would otherwise outrun this node and lose samples)."""
+        end = time.monotonic() + seconds
+        while (left := end - time.monotonic()) > 0:
+            self.executor.spin_once(timeout_sec=left)
 
     def spin_for(self, seconds: float):
         deadline = time.monotonic() + seconds

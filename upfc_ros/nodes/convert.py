@@ -40,25 +40,41 @@ def _floats(values: np.ndarray) -> array.array:
     return a
 
 
+class StateMessage:
+    """One reusable ``GridState`` for a publisher of one case's snapshots.
+
+    The name lists are set once: rclpy type-checks a list field element by element on
+    every assignment, which cost about 40 % of building the message at 1 kHz. Each
+    :meth:`fill` sets the numbers, the stamp and the fault/branch lists."""
+
+    def __init__(self, s: GridSnapshot) -> None:
+        self.msg = GridState()
+        self.msg.case_name = s.case_name
+        self.msg.bus_names = list(s.bus_names)
+        self.msg.machine_names = list(s.machine_names)
+        self.msg.upfc_names = list(s.upfc_names)
+
+    def fill(self, s: GridSnapshot) -> GridState:
+        msg = self.msg
+        msg.stamp = stamp(s.t)
+        msg.step = s.step
+        msg.sim_time = s.t
+        msg.topology_version = s.topology_version
+        for f in FLOAT_FIELDS:
+            setattr(msg, f, _floats(getattr(s, f)))
+        msg.active_faults = list(s.active_faults)
+        msg.open_branches = list(s.open_branches)
+        return msg
+
+
 def snapshot_to_msg(s: GridSnapshot) -> GridState:
-    msg = GridState()
-    msg.stamp = stamp(s.t)
-    msg.step = s.step
-    msg.sim_time = s.t
-    msg.topology_version = s.topology_version
-    msg.case_name = s.case_name
-    msg.bus_names = list(s.bus_names)
-    msg.machine_names = list(s.machine_names)
-    msg.upfc_names = list(s.upfc_names)
-    for f in FLOAT_FIELDS:
-        setattr(msg, f, _floats(getattr(s, f)))
-    msg.active_faults = list(s.active_faults)
-    msg.open_branches = list(s.open_branches)
-    return msg
+    """A new ``GridState`` holding ``s``."""
+    return StateMessage(s).fill(s)
 
 
 def msg_to_snapshot(msg: GridState) -> GridSnapshot:
-    arrays = {f: np.frombuffer(getattr(msg, f), dtype=np.float64).copy() for f in FLOAT_FIELDS}
+    """The snapshot ``msg`` holds; its arrays are views of the message's (no copy)."""
+    arrays = {f: np.frombuffer(getattr(msg, f), dtype=np.float64) for f in FLOAT_FIELDS}
     return GridSnapshot(
         step=int(msg.step), t=float(msg.sim_time), topology_version=int(msg.topology_version),
         case_name=msg.case_name, bus_names=list(msg.bus_names),

@@ -1,8 +1,8 @@
 """The plant node (``ros2 run upfc_ros plant``): the grid core on DDS.
 
 It owns a :class:`~upfc_ros.grid.simulator.Simulator` and a
-:class:`~upfc_ros.nodes.plant_core.ChannelArbiter`, steps at ``dt`` in a thread of its
-own and talks to the graph:
+:class:`~upfc_ros.nodes.plant_core.ChannelArbiter`, steps at ``dt`` and talks to the
+graph:
 
 =========================  ===============================  =================================
 topic / service            type                             what
@@ -24,27 +24,45 @@ Modes:
   The latest accepted value of each channel is applied.
 * ``lockstep``: after publishing the state of step ``k`` the plant waits until every
   joined controller has answered ``k`` (a controller that is not due answers with an
-  empty command), then applies the merged command and integrates. The per-step order is
+  empty command), then applies the merged command and integrates. With nothing to wait
+  for, it serves the other callbacks (events, the service, joining controllers,
+  diagnostics) every ``POLL_STEPS`` steps. The per-step order is
   that of :mod:`upfc_ros.control.loop`, so the trajectory equals the in-process run of
   the same scenario. A controller silent for ``lockstep_timeout`` s of wall time is
   dropped and its channels fail safe. With ``expect`` set, step 0 waits (re-publishing
   its state) until those controllers have joined.
+
+One thread does everything: the stepping loop runs the executor itself while it waits
+(:meth:`Plant.drive`), for the next slot in real time or for the answers in lockstep, so
+commands are taken in and the next step starts with no hand-over between threads and
+no lock. In real time that one thread runs under SCHED_FIFO where the privilege exists
+(``rt_priority``); measured against a stepping thread beside the executor's thread, it
+halved the overruns (docs/graph.md, "Measured").
 """
 
 from __future__ import annotations
 
 import argparse
-import collections
 import math
 import sys
-import threading
 import time
 
 import numpy as np
 
-from upfc_ros.nodes._common import guarded, parse_node_args, realtime_priority, spin_node
+from upfc_ros.nodes._common import STOP, guarded, parse_node_args, realtime_priority, running, spin_node
 
 NODE_NAME = "plant"
+POLL_STEPS = 10  # lockstep: serve callbacks at least every this many steps
+LATENCY_BIN = 1e-5  # s: command latencies are counted in 10 us bins up to LATENCY_BINS
+LATENCY_BINS = 50_000  # (0.5 s); the last bin takes anything slower
+
+
+def latency_percentiles(counts: np.ndarray, quantiles=(0.5, 0.99)) -> list[float]:
+    """Percentiles (s, bin centres) of the latencies counted in ``counts``; NaN if none."""
+    cum = np.cumsum(counts)
+    if cum[-1] == 0:
+        return [math.nan for _ in quantiles]
+    return [(int(np.searchsorted(cum, q * cum[-1])) + 0.5) * LATENCY_BIN for q in quantiles]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -75,7 +93,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-lag", type=float, default=0.1,
                    help="realtime: re-anchor the schedule when this many s behind (default 0.1)")
     p.add_argument("--rt-priority", type=int, default=50,
-                   help="realtime: SCHED_FIFO priority of the stepping thread, 0 = normal scheduling (default 50)")
+                   help="realtime: SCHED_FIFO priority of the plant's thread, 0 = normal scheduling (default 50)")
     p.add_argument("--trajectory-out", default="", help="write the published snapshots to this .npz at the end")
     p.add_argument("--no-clock", action="store_true", help="do not publish /clock")
     return p
@@ -83,6 +101,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 def make_node(o: argparse.Namespace):
     from rclpy.duration import Duration
+    from rclpy.executors import ExternalShutdownException
     from rclpy.node import Node
     from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
     from rosgraph_msgs.msg import Clock
@@ -141,47 +160,65 @@ def make_node(o: argparse.Namespace):
             self.create_subscription(GridEvent, "/grid/events", self.on_event, rel)
             self.create_service(ApplyEvent, "/grid/apply_event", self.on_apply_event)
             self.sim.listeners.append(lambda ev: self.event_pub.publish(convert.event_to_msg(ev)))
-            self.cv = threading.Condition()
             self.stop = False
-            self.done = False
+            self.finished = False
+            self.spinner = None  # the executor, while the stepping loop runs it (drive)
+            self.state_msg = None  # the reusable GridState, built at the first publication
             self.overruns = 0
             self.resyncs = 0
             self.dropped: list[str] = []
             self.published_at: dict[int, float] = {}
-            self.latencies: collections.deque[float] = collections.deque(maxlen=5000)
+            self.latency_counts = np.zeros(LATENCY_BINS, dtype=np.int64)  # since the start of the run
             self.snaps = []
-            self.t_run: tuple[float, int] | None = None
+            self.t_run: tuple[float, int] | None = None  # (wall s, step) when step 0 was done
+            self.t_end: float | None = None  # wall s when stepping stopped
             self._diag_prev = (time.monotonic(), 0)
             self._Clock, self._Diag = Clock, PlantDiagnostics
             self._Event, self._Diverged, self._parse_event, self._CaseError = Event, Diverged, parse_event, CaseError
             self._Trajectory = Trajectory
+            self._Shutdown = ExternalShutdownException
             self.create_timer(1.0, self.on_diagnostics)
-            # The stepper and the executor thread share the GIL: switch often, so that
-            # neither waits the default 5 ms for the other.
-            sys.setswitchinterval(2e-4)
-            self.thread = threading.Thread(target=self._run, name="plant-stepper", daemon=True)
-            self.thread.start()
             self.get_logger().info(
                 f"plant up: {self.label}, mode {self.mode}, dt {self.sim.dt * 1e3:g} ms, "
                 f"/grid/state every {self.decimation} steps"
                 + (f", waiting for {sorted(self.expect)}" if self.expect else ""))
 
-        # ---------------------------------------------------------- stepping thread
+        # ---------------------------------------------------------- stepping loop
+        def drive(self, executor) -> None:
+            """Step in the calling thread, running ``executor``'s callbacks while waiting."""
+            self.spinner = executor
+            self._run()
+
+        def _running(self) -> bool:
+            return not self.stop and running()
+
+        def _idle(self, seconds: float) -> None:
+            """Run callbacks for up to ``seconds`` (returns after the first one, or after
+            a slice in which to look for a stop signal).
+
+            An idle wait wakes about 0.1 ms late on this machine, even for 0 s, so it is
+            not called when the schedule leaves no time."""
+            self.spinner.spin_once(timeout_sec=min(max(seconds, 0.0), STOP.SLICE))
+
         def _publish(self, k: int) -> None:
             snap = self.sim.snapshot()
             if self.traj_out and (not self.snaps or self.snaps[-1].step != k):
                 self.snaps.append(snap)  # once per step (step 0 may be re-published)
             self.published_at[k] = time.monotonic()
             self.published_at.pop(k - 5000, None)
-            self.state_pub.publish(convert.snapshot_to_msg(snap))
+            if self.state_msg is None:
+                self.state_msg = convert.StateMessage(snap)
+            self.state_pub.publish(self.state_msg.fill(snap))
 
         def _run(self) -> None:
             try:
                 self._loop()
+            except self._Shutdown:
+                pass  # lockstep: a signal shut the context down while the loop waited
             except Exception as exc:  # noqa: BLE001 - report, keep the node up
                 self.get_logger().error(f"stepping stopped: {exc!r}")
             finally:
-                self.done = True
+                self.t_end = time.monotonic()
                 if self.duration > 0 and not self.stop:
                     self._finish()
                     import rclpy
@@ -195,16 +232,16 @@ def make_node(o: argparse.Namespace):
 
         def _wait_for_subscribers(self) -> None:
             start = time.monotonic()
-            while not self.stop and self.state_pub.get_subscription_count() < self.min_subscribers:
+            while self._running() and self.state_pub.get_subscription_count() < self.min_subscribers:
                 if time.monotonic() - start > self.startup_timeout:
                     self.get_logger().error(
                         f"startup: {self.state_pub.get_subscription_count()} of {self.min_subscribers} "
                         f"subscribers to /grid/state after {self.startup_timeout:g} s; starting anyway")
                     return
-                time.sleep(0.05)
+                self._idle(0.05)
 
         def _realtime_priority(self) -> None:
-            """Realtime mode: run the stepping thread under SCHED_FIFO so that it wakes on
+            """Realtime mode: run the plant's thread under SCHED_FIFO so that it wakes on
             time even when controllers keep every core busy; without the privilege, say so
             and go on at normal priority."""
             if self.mode == "realtime":
@@ -218,64 +255,74 @@ def make_node(o: argparse.Namespace):
             sim, dt = self.sim, self.sim.dt
             n_end = int(round(self.duration / dt)) if self.duration > 0 else None
             t_anchor, k_anchor = time.monotonic(), sim.step_index
-            while not self.stop:
-                with self.cv:
-                    k = sim.step_index
-                    sim.apply_due_events()
-                    if self.mode == "realtime":
-                        self.arb.enforce_hold(k)
-                        self._flush_log()
-                    published = k % self.decimation == 0
-                    if published:
-                        self._publish(k)
-                        if self.publish_clock:
-                            self.clock_pub.publish(self._Clock(clock=convert.stamp(sim.t)))
-                    if n_end is not None and k >= n_end:
+            while self._running():
+                k = sim.step_index
+                sim.apply_due_events()
+                if self.mode == "realtime":
+                    self.arb.enforce_hold(k)
+                    self._flush_log()
+                published = k % self.decimation == 0
+                if published:
+                    self._publish(k)
+                    if self.publish_clock:
+                        self.clock_pub.publish(self._Clock(clock=convert.stamp(sim.t)))
+                if n_end is not None and k >= n_end:
+                    return
+                if self.mode == "lockstep":
+                    if not (published and self._wait_answers(k)) and k % POLL_STEPS == 0:
+                        self._idle(0.0)
+                    self._flush_log()
+                    if not self._running():
                         return
-                    if self.mode == "lockstep" and published:
-                        self._wait_answers(k)
-                        self._flush_log()
-                        if self.stop:
-                            return
-                    try:
-                        sim.set_command(self.arb.cmd)
-                        sim.step()
-                    except self._Diverged as exc:
-                        self.get_logger().error(f"the simulation diverged: {exc}; stepping stopped")
-                        return
+                try:
+                    sim.set_command(self.arb.cmd)
+                    sim.step()
+                except self._Diverged as exc:
+                    self.get_logger().error(f"the simulation diverged: {exc}; stepping stopped")
+                    return
                 if k == 0:
-                    self.t_run = (time.monotonic(), 0)  # the run proper starts after step 0
+                    self.t_run = (time.monotonic(), sim.step_index)  # the run proper starts after step 0
                 if self.mode == "realtime":
                     t_anchor, k_anchor = self._pace(t_anchor, k_anchor, sim.step_index, dt)
 
-        def _wait_answers(self, k: int) -> None:
-            """Lockstep: wait (releasing the lock) for every controller's answer to ``k``."""
+        def _wait_answers(self, k: int) -> bool:
+            """Lockstep: run callbacks until every controller has answered ``k``; return
+            whether any answer was waited for."""
             start = time.monotonic()
             if k == 0 and self.expect:
-                while not self.stop and not self.expect <= {s for s, v in self.arb.sources.items()
-                                                            if not v.dropped and v.last_step >= 0}:
+                while self._running() and not self.expect <= {s for s, v in self.arb.sources.items()
+                                                              if not v.dropped and v.last_step >= 0}:
                     if time.monotonic() - start > self.startup_timeout:
                         missing = sorted(self.expect - set(self.arb.sources))
                         self.get_logger().error(f"startup: no answer from {missing} within "
                                                 f"{self.startup_timeout:g} s; continuing without them")
                         break
-                    self.cv.wait(0.2)
+                    deadline = time.monotonic() + 0.2
+                    while self._running() and time.monotonic() < deadline:
+                        self._idle(deadline - time.monotonic())
                     self._publish(0)  # messages sent before a subscriber matched are lost
                 start = time.monotonic()
-            while not self.stop:
+            waited = False
+            while self._running():
                 waiting = self.arb.waiting_for(k)
                 if not waiting:
-                    return
+                    return waited
+                waited = True
                 left = self.timeout - (time.monotonic() - start)
                 if left <= 0:
                     for name in waiting:
                         self.arb.release(name, k, f"{name} silent for {self.timeout:g} s (lockstep)")
                         self.dropped.append(name)
                         self.get_logger().warning(f"lockstep: dropped {name} at step {k}")
-                    return
-                self.cv.wait(left)
+                    return waited
+                self._idle(left)
+            return waited
 
         def _pace(self, t_anchor: float, k_anchor: int, k: int, dt: float) -> tuple[float, int]:
+            """Real time: run callbacks until step ``k`` is due at ``t_anchor + (k -
+            k_anchor) dt``; a step already due is an overrun (taken at once: catch-up,
+            serving callbacks every ``POLL_STEPS`` steps); more than ``max_lag`` behind,
+            re-anchor the schedule."""
             target = t_anchor + (k - k_anchor) * dt
             now = time.monotonic()
             if now > target:
@@ -283,13 +330,19 @@ def make_node(o: argparse.Namespace):
                 if now - target > self.max_lag:
                     self.resyncs += 1
                     return now, k
+                if k % POLL_STEPS == 0:
+                    self._idle(0.0)
                 return t_anchor, k_anchor
-            # A plain sleep (about 0.1 ms late at worst): spinning on the GIL would starve
-            # the executor thread that takes the commands in.
-            time.sleep(target - now)
+            while self._running() and now < target:
+                self._idle(target - now)
+                now = time.monotonic()
             return t_anchor, k_anchor
 
         def _finish(self) -> None:
+            if self.finished:
+                return
+            self.finished = True
+            self._summary()
             for pub in (self.state_pub, self.event_pub):  # let slow subscribers (a recorder) catch up
                 try:
                     pub.wait_for_all_acked(Duration(seconds=2.0))
@@ -303,16 +356,23 @@ def make_node(o: argparse.Namespace):
                           "rejected_commands": self.arb.rejected})
                 tr.save(self.traj_out)
                 self.get_logger().info(f"trajectory of {len(tr)} snapshots written to {self.traj_out}")
-            if self.t_run is not None:
-                wall = time.monotonic() - self.t_run[0]
-                steps = self.sim.step_index - self.t_run[1]
-                self.get_logger().info(
-                    f"{steps} steps ({steps * self.sim.dt:.3f} s of sim time) in {wall:.3f} s of wall time "
-                    f"after step 0: {steps / max(wall, 1e-9):.0f} steps/s, real-time factor "
-                    f"{steps * self.sim.dt / max(wall, 1e-9):.2f}, {self.overruns} overruns, "
-                    f"{self.arb.rejected} rejected commands")
-                self.t_run = None
                 self.snaps = []
+
+        def _summary(self) -> None:
+            """The closing line: the steps after step 0 over the wall time they took (to the
+            end of stepping; the wait for subscribers' acknowledgements is not counted)."""
+            if self.t_run is None:
+                return
+            t_end = self.t_end if self.t_end is not None else time.monotonic()
+            wall = t_end - self.t_run[0]
+            steps = self.sim.step_index - self.t_run[1]
+            p50, p99 = latency_percentiles(self.latency_counts)
+            self.get_logger().info(
+                f"{steps} steps ({steps * self.sim.dt:.3f} s of sim time) in {wall:.3f} s of wall time "
+                f"after step 0: {steps / max(wall, 1e-9):.0f} steps/s, real-time factor "
+                f"{steps * self.sim.dt / max(wall, 1e-9):.3f}, {self.overruns} overruns, "
+                f"{self.arb.rejected} rejected commands, command latency p50 {p50 * 1e3:.2f} ms "
+                f"p99 {p99 * 1e3:.2f} ms over {int(self.latency_counts.sum())} commands")
 
         # ---------------------------------------------------------- callbacks
         @guarded
@@ -320,30 +380,27 @@ def make_node(o: argparse.Namespace):
             now = time.monotonic()
             update = convert.msg_to_update(msg)
             mask_ok = all(convert.mask_is_valid(d.channel_mask) for d in msg.devices)
-            with self.cv:
-                verdict = self.arb.offer(msg.source, update, int(msg.answers_step), self.sim.step_index, mask_ok)
-                self._flush_log()
-                if verdict.accepted:
-                    sent = self.published_at.get(int(msg.answers_step))
-                    if sent is not None:
-                        self.latencies.append(now - sent)
-                    self.cv.notify_all()
+            verdict = self.arb.offer(msg.source, update, int(msg.answers_step), self.sim.step_index, mask_ok)
+            self._flush_log()
+            if verdict.accepted:
+                sent = self.published_at.get(int(msg.answers_step))
+                if sent is not None:
+                    self.latency_counts[min(int((now - sent) / LATENCY_BIN), LATENCY_BINS - 1)] += 1
             if not verdict.accepted:
                 self.get_logger().warning(f"rejected command from {msg.source!r}: {verdict.reason}")
 
         def _schedule(self, msg) -> tuple[bool, str, float]:
             try:
                 raw = convert.msg_to_event_dict(msg, *self.names)
-                with self.cv:
-                    now = self.sim.t
-                    raw.setdefault("time", now)
-                    ev = self._parse_event(raw, "/grid/events", msg.kind or "event")
-                    for attr, known in zip(("bus", "line", "machine"), self.names):
-                        val = getattr(ev, attr)
-                        if val is not None and val not in known:
-                            raise ValueError(f"no {attr} {val!r} in case {self.sim.case.name}")
-                    ev = ev.at(max(ev.time, now))
-                    self.sim.schedule(ev)
+                now = self.sim.t
+                raw.setdefault("time", now)
+                ev = self._parse_event(raw, "/grid/events", msg.kind or "event")
+                for attr, known in zip(("bus", "line", "machine"), self.names):
+                    val = getattr(ev, attr)
+                    if val is not None and val not in known:
+                        raise ValueError(f"no {attr} {val!r} in case {self.sim.case.name}")
+                ev = ev.at(max(ev.time, now))
+                self.sim.schedule(ev)
                 return True, f"scheduled {ev.describe()}", ev.time
             except (self._CaseError, ValueError) as exc:
                 return False, str(exc), math.nan
@@ -363,33 +420,26 @@ def make_node(o: argparse.Namespace):
         @guarded
         def on_diagnostics(self) -> None:
             now = time.monotonic()
-            with self.cv:
-                k = self.sim.step_index
-                names, owners = self.arb.owner_table()
-                d = self._Diag()
-                d.stamp = convert.stamp(self.sim.t)
-                d.step = k
-                d.mode = self.mode
-                t_prev, k_prev = self._diag_prev
-                d.real_time_factor = (k - k_prev) * self.sim.dt / max(now - t_prev, 1e-9)
-                d.overruns = self.overruns
-                d.steps = k
-                d.rejected_commands = self.arb.rejected
-                d.channel_names, d.channel_owners = names, owners
-                lat = np.array(self.latencies) if self.latencies else np.array([math.nan])
-                d.command_latency_p50 = float(np.percentile(lat, 50))
-                d.command_latency_p99 = float(np.percentile(lat, 99))
-                d.dropped_controllers = list(self.dropped)
-                d.last_rejection = self.arb.last_rejection
-                self._diag_prev = (now, k)
+            k = self.sim.step_index
+            names, owners = self.arb.owner_table()
+            d = self._Diag()
+            d.stamp = convert.stamp(self.sim.t)
+            d.step = k
+            d.mode = self.mode
+            t_prev, k_prev = self._diag_prev
+            d.real_time_factor = (k - k_prev) * self.sim.dt / max(now - t_prev, 1e-9)
+            d.overruns = self.overruns
+            d.steps = k
+            d.rejected_commands = self.arb.rejected
+            d.channel_names, d.channel_owners = names, owners
+            d.command_latency_p50, d.command_latency_p99 = latency_percentiles(self.latency_counts)
+            d.dropped_controllers = list(self.dropped)
+            d.last_rejection = self.arb.last_rejection
+            self._diag_prev = (now, k)
             self.diag_pub.publish(d)
 
         def destroy_node(self) -> None:
             self.stop = True
-            with self.cv:
-                self.cv.notify_all()
-            if self.thread.is_alive() and threading.current_thread() is not self.thread:
-                self.thread.join(timeout=5.0)
             self._finish()
             super().destroy_node()
 
