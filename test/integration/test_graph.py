@@ -123,8 +123,7 @@ def test_live_swap_moves_ownership_bumplessly(ros_procs, ros_node, tmp_path):
     lis = Listener(ros_node)
     procs = start_controllers(ros_procs, scenario, ("regulator", "lead_lag"))
     plant = ros_procs.start("plant", "--scenario", scenario, "--mode", "lockstep", "--duration", "6",
-                            "--expect", "regulator,lead_lag", "--min-subscribers", "3",
-                            "--lockstep-timeout", "0.3")
+                            "--expect", "regulator,lead_lag", "--min-subscribers", "3")
     ros_node.spin_until(lambda: lis.last_step >= 800, 60, "the post-fault swing")
     procs["damper"] = ros_procs.start(TYPES["damper"], "--scenario", scenario, "--controller", "damper")
     takeover = re.compile(r"step (\d+): UPFC1\.m_sr owner lead_lag -> damper")
@@ -245,7 +244,7 @@ def _lockstep_run(ros_procs, ros_node, tmp_path, tag: str, rogue: bool):
         ros_procs.start(t, "--scenario", "two_machine_leadlag", "--controller", n)
     npz = tmp_path / f"{tag}.npz"
     plant = ros_procs.start("plant", "--scenario", "two_machine_leadlag", "--mode", "lockstep",
-                            "--duration", "1.0", "--expect", ",".join(names), "--min-subscribers", "3",
+                            "--duration", "2.0", "--expect", ",".join(names), "--min-subscribers", "3",
                             "--max-age-steps", "100", "--trajectory-out", str(npz))
     sent = 0
     if rogue:

@@ -26,6 +26,7 @@ import time
 from upfc_ros.nodes._common import guarded, parse_node_args, spin_node
 
 TYPES = ("ac_dc_regulator", "lead_lag_damper", "backstepping_damper", "parameter_estimator")
+SLOW_UPDATE = 0.05  # s: an update slower than this is logged (it stalls a lockstep graph)
 
 
 def build_parser(kind: str) -> argparse.ArgumentParser:
@@ -193,7 +194,12 @@ def make_node(kind: str, o: argparse.Namespace):
                 dt = float(msg.sim_time) / k if k else case.dt
                 self.period = max(1, int(round(self.ctrl.sample_period / dt)))
             if self.active and (k - self.start_step) % self.period == 0:
+                t0, c0 = time.monotonic(), time.thread_time()
                 update = self.ctrl.update(t, snap)
+                took = time.monotonic() - t0
+                if took > SLOW_UPDATE:  # CPU time far below wall time: the process was starved
+                    self.get_logger().warning(f"update of step {k} took {took * 1e3:.0f} ms "
+                                              f"({(time.thread_time() - c0) * 1e3:.0f} ms of CPU time)")
                 est = self.ctrl.estimate()
                 if est is not None:
                     pe = self._PE(answers_step=k, machine=est.machine, psi2_hat=est.psi2_hat,
