@@ -47,22 +47,10 @@ import math
 import sys
 import time
 
-import numpy as np
-
 from upfc_ros.nodes._common import STOP, guarded, parse_node_args, realtime_priority, running, spin_node
 
 NODE_NAME = "plant"
 POLL_STEPS = 10  # lockstep: serve callbacks at least every this many steps
-LATENCY_BIN = 1e-5  # s: command latencies are counted in 10 us bins up to LATENCY_BINS
-LATENCY_BINS = 50_000  # (0.5 s); the last bin takes anything slower
-
-
-def latency_percentiles(counts: np.ndarray, quantiles=(0.5, 0.99)) -> list[float]:
-    """Percentiles (s, bin centres) of the latencies counted in ``counts``; NaN if none."""
-    cum = np.cumsum(counts)
-    if cum[-1] == 0:
-        return [math.nan for _ in quantiles]
-    return [(int(np.searchsorted(cum, q * cum[-1])) + 0.5) * LATENCY_BIN for q in quantiles]
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -112,7 +100,7 @@ def make_node(o: argparse.Namespace):
     from upfc_ros.grid.events import Event
     from upfc_ros.grid.trajectory import Trajectory
     from upfc_ros.nodes import convert
-    from upfc_ros.nodes.plant_core import ChannelArbiter
+    from upfc_ros.nodes.plant_core import ChannelArbiter, LatencyHistogram
     from upfc_ros.scenario import load_scenario
 
     class Plant(Node):
@@ -168,7 +156,7 @@ def make_node(o: argparse.Namespace):
             self.resyncs = 0
             self.dropped: list[str] = []
             self.published_at: dict[int, float] = {}
-            self.latency_counts = np.zeros(LATENCY_BINS, dtype=np.int64)  # since the start of the run
+            self.latency = LatencyHistogram()  # since the start of the run
             self.snaps = []
             self.t_run: tuple[float, int] | None = None  # (wall s, step) when step 0 was done
             self.t_end: float | None = None  # wall s when stepping stopped
@@ -366,13 +354,13 @@ def make_node(o: argparse.Namespace):
             t_end = self.t_end if self.t_end is not None else time.monotonic()
             wall = t_end - self.t_run[0]
             steps = self.sim.step_index - self.t_run[1]
-            p50, p99 = latency_percentiles(self.latency_counts)
+            p50, p99 = self.latency.percentiles()
             self.get_logger().info(
                 f"{steps} steps ({steps * self.sim.dt:.3f} s of sim time) in {wall:.3f} s of wall time "
                 f"after step 0: {steps / max(wall, 1e-9):.0f} steps/s, real-time factor "
                 f"{steps * self.sim.dt / max(wall, 1e-9):.3f}, {self.overruns} overruns, "
                 f"{self.arb.rejected} rejected commands, command latency p50 {p50 * 1e3:.2f} ms "
-                f"p99 {p99 * 1e3:.2f} ms over {int(self.latency_counts.sum())} commands")
+                f"p99 {p99 * 1e3:.2f} ms over {self.latency.count} commands")
 
         # ---------------------------------------------------------- callbacks
         @guarded
@@ -385,7 +373,7 @@ def make_node(o: argparse.Namespace):
             if verdict.accepted:
                 sent = self.published_at.get(int(msg.answers_step))
                 if sent is not None:
-                    self.latency_counts[min(int((now - sent) / LATENCY_BIN), LATENCY_BINS - 1)] += 1
+                    self.latency.add(now - sent)
             if not verdict.accepted:
                 self.get_logger().warning(f"rejected command from {msg.source!r}: {verdict.reason}")
 
@@ -432,7 +420,7 @@ def make_node(o: argparse.Namespace):
             d.steps = k
             d.rejected_commands = self.arb.rejected
             d.channel_names, d.channel_owners = names, owners
-            d.command_latency_p50, d.command_latency_p99 = latency_percentiles(self.latency_counts)
+            d.command_latency_p50, d.command_latency_p99 = self.latency.percentiles()
             d.dropped_controllers = list(self.dropped)
             d.last_rejection = self.arb.last_rejection
             self._diag_prev = (now, k)
