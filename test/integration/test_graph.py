@@ -244,27 +244,43 @@ def _lockstep_run(ros_procs, ros_node, tmp_path, tag: str, rogue: bool):
         ros_procs.start(t, "--scenario", "two_machine_leadlag", "--controller", n)
     npz = tmp_path / f"{tag}.npz"
     plant = ros_procs.start("plant", "--scenario", "two_machine_leadlag", "--mode", "lockstep",
-                            "--duration", "2.0", "--expect", ",".join(names), "--min-subscribers", "3",
+                            "--duration", "5.0", "--expect", ",".join(names), "--min-subscribers", "3",
                             "--max-age-steps", "100", "--trajectory-out", str(npz))
-    sent = 0
+    sent = probes = 0
     if rogue:
         ros_node.wait_matched(pub, 30)
-        for at in (300, 520, 700):  # before, during and after the fault
+        # The writer matching the plant's reader is not the reader matching the writer
+        # (discovery on two loaded cores, measured: up to 2 s): until it has, samples are
+        # lost, and every command would arrive stale anyway. Probe with a command rejected
+        # at any time (it answers a step far ahead) until the plant logs it, then take
+        # the number of probes it counted from a diagnostics message sent after the last.
+        probe = _bad_commands(10**9)[0][1]
+        deadline = time.monotonic() + 30
+        while "rejected command from 'rogue'" not in ros_procs.log(plant):
+            assert time.monotonic() < deadline, "the plant never took the probe in"
+            pub.publish(probe)
+            ros_node.spin_for(0.1)
+        n = len(lis.diags)
+        ros_node.spin_until(lambda: len(lis.diags) >= n + 2, 10, "two diagnostics after the probes")
+        probes = lis.diags[-1].rejected_commands
+        start = max(lis.last_step, 300)  # a "step from the past" answers start - 200
+        assert start < 4400, "the plant took the probe in too late for the bursts"
+        for at in (start, start + 200, start + 400):
             ros_node.spin_until(lambda: lis.last_step >= at, 60, f"step {at}")
             for _, c in _bad_commands(lis.last_step):
                 pub.publish(c)
                 sent += 1
     wait_exit(ros_node, plant, 120, f"the {tag} run")
     ros_node.node.destroy_subscription(lis.state_sub)
-    return Trajectory.load(npz), sent, ros_procs.log(plant)
+    return Trajectory.load(npz), sent, probes, ros_procs.log(plant)
 
 
 def test_bad_commands_are_rejected_counted_and_change_nothing(ros_procs, ros_node, tmp_path):
-    clean, _, _ = _lockstep_run(ros_procs, ros_node, tmp_path, "clean", rogue=False)
+    clean, _, _, _ = _lockstep_run(ros_procs, ros_node, tmp_path, "clean", rogue=False)
     ros_procs.stop_all()
-    dirty, sent, log = _lockstep_run(ros_procs, ros_node, tmp_path, "dirty", rogue=True)
-    assert sent == 24
-    assert dirty.meta["rejected_commands"] == sent and clean.meta["rejected_commands"] == 0
+    dirty, sent, probes, log = _lockstep_run(ros_procs, ros_node, tmp_path, "dirty", rogue=True)
+    assert sent == 24 and probes >= 1
+    assert dirty.meta["rejected_commands"] == probes + sent and clean.meta["rejected_commands"] == 0
     for field in ("delta", "omega", "m_sr", "m_sh", "vdc"):
         assert np.array_equal(getattr(clean, field), getattr(dirty, field)), field
     for reason in ("is not finite", "outside [0, 1]", "unknown device 'UPFC9'", "stale: answers step",

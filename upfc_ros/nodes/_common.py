@@ -3,6 +3,8 @@ from __future__ import annotations
 
 import argparse
 import functools
+import gc
+import os
 import sys
 import traceback
 from typing import Callable, Sequence
@@ -83,8 +85,6 @@ def init_ros(ros_argv: Sequence[str]) -> None:
     UDP delivers a private copy to each subscriber, so a dead one costs the others
     nothing; the lockstep and real-time figures on this machine did not differ within
     the noise (docs/graph.md)."""
-    import os
-
     import rclpy
     from rclpy.signals import SignalHandlerOptions
     os.environ.setdefault("FASTDDS_BUILTIN_TRANSPORTS", "UDPv4")
@@ -113,6 +113,11 @@ def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
     status = 0
     try:
         node = make_node()
+        # Everything built so far (modules, the model, the node) lives as long as the
+        # process: move it out of the collector's view, so that a full collection does
+        # not walk ~70 000 objects (20 ms measured) inside a 1 ms loop.
+        gc.collect()
+        gc.freeze()
         # The EventsExecutor halves the DDS round trip (DESIGN.md: 0.22 vs 0.35 ms) but
         # hangs if a callback raises: every callback of our nodes is @guarded. Spin in
         # short slices and look for a stop signal in between.
@@ -141,11 +146,9 @@ def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
 
 def realtime_priority(priority: int) -> str:
     """Run the calling thread under SCHED_FIFO at ``priority`` (0: leave it alone), so
-    that it wakes on time when every core is busy (the plant's stepping thread; giving
-    the controllers' threads FIFO too was measured worse: they then starve the plant's
-    command-handling thread). Returns a warning text when the
+    that it wakes on time when every core is busy (the plant's one thread; giving the
+    controllers FIFO too was measured worse: they then starve the plant). Returns a warning text when the
     privilege is missing (the thread then keeps normal scheduling), else ``""``."""
-    import os
     if priority <= 0:
         return ""
     try:

@@ -51,6 +51,7 @@ from upfc_ros.nodes._common import STOP, guarded, parse_node_args, realtime_prio
 
 NODE_NAME = "plant"
 POLL_STEPS = 10  # lockstep: serve callbacks at least every this many steps
+REJECTION_LOG_PERIOD = 1.0  # s: rejected commands of one source and kind are logged at most this often
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -137,7 +138,8 @@ def make_node(o: argparse.Namespace):
             Simulator(self.sim.case).step(1)  # compile (or load) the kernel before announcing "up"
             c = self.sim.case
             self.arb = ChannelArbiter(c, self.sim.cmd0, self.sim.dt, self.hold_time,
-                                      int(par("max_age_steps", o.max_age_steps)))
+                                      int(par("max_age_steps", o.max_age_steps)), hold=self.mode == "realtime")
+            self.rejections_logged: dict[tuple[str, str], tuple[float, int]] = {}  # (source, kind): (wall s, unlogged)
             self.names = ({b.name for b in c.buses}, {b.name for b in c.branches}, set(self.sim.machine_names))
             rel = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
             self.clock_pub = self.create_publisher(Clock, "/clock", QoSProfile(depth=10))
@@ -246,9 +248,8 @@ def make_node(o: argparse.Namespace):
             while self._running():
                 k = sim.step_index
                 sim.apply_due_events()
-                if self.mode == "realtime":
-                    self.arb.enforce_hold(k)
-                    self._flush_log()
+                self.arb.enforce_hold(k)  # real time only (the arbiter knows)
+                self._flush_log()
                 published = k % self.decimation == 0
                 if published:
                     self._publish(k)
@@ -374,8 +375,22 @@ def make_node(o: argparse.Namespace):
                 sent = self.published_at.get(int(msg.answers_step))
                 if sent is not None:
                     self.latency.add(now - sent)
-            if not verdict.accepted:
-                self.get_logger().warning(f"rejected command from {msg.source!r}: {verdict.reason}")
+            else:
+                self._log_rejection(msg.source, verdict)
+
+        def _log_rejection(self, source: str, verdict) -> None:
+            """Warn about a rejected command: the first of each (source, kind) at once, then
+            at most one per ``REJECTION_LOG_PERIOD`` s with the number not logged (a
+            lagging controller is rejected every step; every one is counted anyway)."""
+            key = (source, verdict.kind)
+            now = time.monotonic()
+            last, unlogged = self.rejections_logged.get(key, (-math.inf, 0))
+            if now - last < REJECTION_LOG_PERIOD:
+                self.rejections_logged[key] = (last, unlogged + 1)
+                return
+            more = f" ({unlogged} more of this kind from {source!r} not logged)" if unlogged else ""
+            self.get_logger().warning(f"rejected command from {source!r}: {verdict.reason}{more}")
+            self.rejections_logged[key] = (now, 0)
 
         def _schedule(self, msg) -> tuple[bool, str, float]:
             try:

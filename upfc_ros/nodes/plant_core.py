@@ -9,7 +9,9 @@ Command rules (DESIGN.md "The graph"):
   with a non-finite value, an ``m`` outside ``[0, m_max]``, answering a step that has
   not been published yet or one older than ``max_age_steps`` is *rejected*: counted,
   its reason kept, and nothing of it reaches the integrator (all or nothing per
-  message);
+  message); with the hold enforced (real time), so is one answering a step more than
+  ``hold_time`` old: the hold would fail it safe at the next step, and accepting it
+  would re-join a lagging controller only to drop it again, every step;
 * ownership: each channel has at most one owner; a source that starts sending on a
   channel takes it over (the newest claim wins: make-before-break swaps), as the
   in-process loop gives a channel to the controller activated last; values from a
@@ -37,6 +39,7 @@ from ..grid.case import Case
 class Verdict:
     accepted: bool
     reason: str = ""
+    kind: str = ""  # of a rejection: mask, future, stale, late, device, finite, range
 
 
 @dataclass
@@ -56,6 +59,7 @@ class ChannelArbiter:
     dt: float
     hold_time: float = 0.1  # s of sim time
     max_age_steps: int = 1000
+    hold: bool = True  # enforce the hold (real time); lockstep drops silent sources instead
     cmd: np.ndarray = field(init=False)
     owners: dict[Channel, str] = field(default_factory=dict)
     sources: dict[str, Source] = field(default_factory=dict)
@@ -70,20 +74,28 @@ class ChannelArbiter:
     def validate(self, update: CommandUpdate, answers_step: int, step: int,
                  mask_ok: bool = True) -> Verdict:
         if not mask_ok:
-            return Verdict(False, "channel mask is empty or has unknown bits")
+            return Verdict(False, "channel mask is empty or has unknown bits", "mask")
         if answers_step > step:
-            return Verdict(False, f"answers step {answers_step}, which is not published yet (now {step})")
+            return Verdict(False, f"answers step {answers_step}, which is not published yet (now {step})", "future")
         if answers_step < step - self.max_age_steps:
-            return Verdict(False, f"stale: answers step {answers_step}, now {step}")
+            return Verdict(False, f"stale: answers step {answers_step}, now {step}", "stale")
+        if self.hold and step - answers_step > self.hold_steps:
+            return Verdict(False, f"late: answers step {answers_step}, more than the hold time "
+                                  f"{self.hold_time:g} s before now (step {step})", "late")
         for (device, ch), v in update.items():
             if device not in self._devices:
-                return Verdict(False, f"unknown device {device!r}")
+                return Verdict(False, f"unknown device {device!r}", "device")
             if not math.isfinite(v):
-                return Verdict(False, f"{device}.{ch} = {v} is not finite")
+                return Verdict(False, f"{device}.{ch} = {v} is not finite", "finite")
             m_max = self._devices[device][1]
             if ch in ("m_sh", "m_sr") and not 0.0 <= v <= m_max:
-                return Verdict(False, f"{device}.{ch} = {v:.6g} outside [0, {m_max:g}]")
+                return Verdict(False, f"{device}.{ch} = {v:.6g} outside [0, {m_max:g}]", "range")
         return Verdict(True)
+
+    @property
+    def hold_steps(self) -> int:
+        """``hold_time`` in steps."""
+        return int(round(self.hold_time / self.dt))
 
     def offer(self, source: str, update: CommandUpdate, answers_step: int, step: int,
               mask_ok: bool = True) -> Verdict:
@@ -123,11 +135,13 @@ class ChannelArbiter:
             self.log.append(f"step {step}: {ch[0]}.{ch[1]} fail-safe to {self.cmd0[j, k]:.6g} ({why})")
 
     def enforce_hold(self, step: int) -> None:
-        """Fail safe every channel whose owner has been silent for ``hold_time``."""
-        limit = int(round(self.hold_time / self.dt))
+        """Fail safe every channel whose owner has been silent for ``hold_time`` (when
+        the hold is enforced)."""
+        if not self.hold:
+            return
         for name in {o for o in self.owners.values()}:
             src = self.sources[name]
-            if step - src.last_step > limit:
+            if step - src.last_step > self.hold_steps:
                 self.release(name, step, f"{name} silent for {self.hold_time:g} s")
 
     def waiting_for(self, step: int) -> list[str]:

@@ -1,0 +1,70 @@
+"""Command validation, ownership, hold and fail-safe of the plant (upfc_ros/nodes/plant_core.py)."""
+
+import math
+
+import numpy as np
+import pytest
+
+from upfc_ros.grid.case import load_case
+from upfc_ros.grid.simulator import Simulator
+from upfc_ros.nodes.plant_core import ChannelArbiter
+
+M_SR, PHI_SR = ("UPFC1", "m_sr"), ("UPFC1", "phi_sr")
+
+
+@pytest.fixture
+def arb():
+    case = load_case("two_machine")
+    return ChannelArbiter(case, Simulator(case).cmd0, 1e-3, hold_time=0.1, max_age_steps=1000)
+
+
+@pytest.mark.parametrize("update, answers, mask_ok, kind", [
+    ({M_SR: math.nan}, 500, True, "finite"),
+    ({M_SR: 1.5}, 500, True, "range"),
+    ({("UPFC9", "m_sr"): 0.1}, 500, True, "device"),
+    ({M_SR: 0.1}, 501, True, "future"),
+    ({M_SR: 0.1}, 500 - 1001, True, "stale"),
+    ({M_SR: 0.1}, 500 - 101, True, "late"),   # older than the 0.1 s hold
+    ({M_SR: 0.1}, 500, False, "mask"),
+])
+def test_a_bad_command_is_rejected_counted_and_changes_nothing(arb, update, answers, mask_ok, kind):
+    before = arb.cmd.copy()
+    v = arb.offer("rogue", update, answers, 500, mask_ok)
+    assert not v.accepted and v.kind == kind and v.reason
+    assert arb.rejected == 1 and "rogue" not in arb.sources and not arb.owners
+    assert np.array_equal(arb.cmd, before)
+
+
+def test_the_newest_claim_owns_a_channel_and_the_old_owner_is_ignored(arb):
+    assert arb.offer("lead_lag", {M_SR: 0.02, PHI_SR: 1.5}, 10, 10).accepted
+    assert arb.offer("damper", {M_SR: 0.03, PHI_SR: 1.6}, 11, 11).accepted
+    assert arb.owners[M_SR] == "damper"
+    arb.offer("lead_lag", {M_SR: 0.05, PHI_SR: 1.4}, 12, 12)  # accepted, but it owns nothing now
+    assert arb.cmd[0, 2] == 0.03 and arb.cmd[0, 3] == 1.6
+    assert "step 11: UPFC1.m_sr owner lead_lag -> damper" in arb.log
+
+
+def test_a_silent_owner_fails_safe_after_the_hold_time_in_real_time(arb):
+    arb.offer("lead_lag", {M_SR: 0.02}, 10, 10)
+    arb.enforce_hold(110)  # 100 steps = 0.1 s: still held
+    assert arb.owners[M_SR] == "lead_lag" and arb.cmd[0, 2] == 0.02
+    arb.enforce_hold(111)
+    assert M_SR not in arb.owners and arb.cmd[0, 2] == arb.cmd0[0, 2]
+    assert arb.log[-1].startswith("step 111: UPFC1.m_sr fail-safe to 0")
+
+
+def test_a_lagging_controller_is_rejected_not_rejoined_and_dropped_every_step(arb):
+    arb.offer("lead_lag", {M_SR: 0.02}, 10, 10)
+    for step in range(111, 131):  # its answers arrive 101 steps late
+        arb.enforce_hold(step)
+        assert not arb.offer("lead_lag", {M_SR: 0.02}, step - 101, step).accepted
+    joins = [line for line in arb.log if "joined" in line]
+    assert len(joins) == 1 and arb.rejected == 20 and M_SR not in arb.owners
+
+
+def test_lockstep_has_no_hold_and_accepts_late_answers(arb):
+    arb.hold = False
+    arb.offer("lead_lag", {M_SR: 0.02}, 10, 10)
+    arb.enforce_hold(5000)
+    assert arb.owners[M_SR] == "lead_lag"
+    assert arb.offer("lead_lag", {M_SR: 0.03}, 500, 700).accepted
