@@ -19,15 +19,13 @@ from __future__ import annotations
 
 import argparse
 import os
-import re
 import signal
 import statistics
 import subprocess
 import tempfile
 from pathlib import Path
 
-CLOSING = re.compile(r"(\d+) steps .* after step 0: (\d+) steps/s, real-time factor ([\d.]+), (\d+) overruns"
-                     r".* command latency p50 ([\d.]+|nan) ms p99 ([\d.]+|nan) ms")
+from upfc_ros.nodes.plant import parse_closing_line
 
 
 def start(args: list[str], log: Path) -> subprocess.Popen:
@@ -46,9 +44,9 @@ def stop(procs: list[subprocess.Popen]) -> None:
             os.killpg(p.pid, signal.SIGKILL)
 
 
-def run_graph(tmp: Path, mode: str, seconds: float, controllers: bool) -> re.Match:
+def run_graph(tmp: Path, mode: str, seconds: float, controllers: bool) -> dict[str, float]:
     """Run the plant (and the regulator and lead-lag) for ``seconds`` of sim time in
-    ``mode``; return the match of the plant's closing line."""
+    ``mode``; return the figures of the plant's closing line."""
     procs = []
     extra = []
     if controllers:
@@ -61,10 +59,10 @@ def run_graph(tmp: Path, mode: str, seconds: float, controllers: bool) -> re.Mat
                    "--duration", str(seconds), *extra], log)
     plant.wait(600)
     stop(procs)
-    m = CLOSING.search(log.read_text())
-    if not m:
+    figures = parse_closing_line(log.read_text())
+    if figures is None:
         raise RuntimeError(f"no closing line in {log}")
-    return m
+    return figures
 
 
 def main() -> None:
@@ -76,18 +74,18 @@ def main() -> None:
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     os.environ.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 50))
     tmp = Path(tempfile.mkdtemp(prefix="bench-graph-"))
-    alone = [int(run_graph(tmp, "lockstep", args.lockstep_seconds, False).group(2)) for _ in range(args.repeats)]
-    graph = [int(run_graph(tmp, "lockstep", args.lockstep_seconds, True).group(2)) for _ in range(args.repeats)]
+    alone = [int(run_graph(tmp, "lockstep", args.lockstep_seconds, False)["steps_per_s"]) for _ in range(args.repeats)]
+    graph = [int(run_graph(tmp, "lockstep", args.lockstep_seconds, True)["steps_per_s"]) for _ in range(args.repeats)]
     a, g = statistics.median(alone), statistics.median(graph)
     print(f"lockstep, plant alone (baseline):       {a:7.0f} steps/s ({a / 1000:.2f}x real time)  runs {alone}")
     print(f"lockstep, plant + regulator + lead-lag: {g:7.0f} steps/s ({g / 1000:.2f}x real time)  runs {graph}")
     print(f"ratio graph/baseline: {g / a:.3f}")
     if args.realtime_seconds > 0:
-        m = run_graph(tmp, "realtime", args.realtime_seconds, True)
-        steps, overruns = int(m.group(1)), int(m.group(4))
+        f = run_graph(tmp, "realtime", args.realtime_seconds, True)
+        steps, overruns = int(f["steps"]), int(f["overruns"])
         print(f"real time {args.realtime_seconds:g} s at 1 kHz, plant + regulator + lead-lag: "
-              f"{steps} steps, {overruns} overruns ({100 * overruns / steps:.2f} %), RTF {m.group(3)}, "
-              f"command latency p50 {m.group(5)} ms, p99 {m.group(6)} ms")
+              f"{steps} steps, {overruns} overruns ({100 * overruns / steps:.2f} %), RTF {f['rtf']:.3f}, "
+              f"command latency p50 {f['p50_ms']:.2f} ms, p99 {f['p99_ms']:.2f} ms")
 
 
 if __name__ == "__main__":

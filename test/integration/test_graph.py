@@ -289,6 +289,7 @@ def test_bad_commands_are_rejected_counted_and_change_nothing(ros_procs, ros_nod
 
 
 def test_realtime_run_publishes_consistent_diagnostics(ros_procs, ros_node):
+    from upfc_ros.nodes.plant import parse_closing_line
     lis = Listener(ros_node)
     damper = ros_procs.start(TYPES["lead_lag"], "--case", "two_machine")
     plant = ros_procs.start("plant", "--case", "two_machine", "--mode", "realtime", "--decimation", "10",
@@ -310,11 +311,10 @@ def test_realtime_run_publishes_consistent_diagnostics(ros_procs, ros_node):
     lat = np.array([(x.command_latency_p50, x.command_latency_p99) for x in d[-5:]])
     assert np.all(np.isfinite(lat)) and np.all((0 < lat[:, 0]) & (lat[:, 0] <= lat[:, 1]) & (lat[:, 1] < 0.5))
     assert all(x.rejected_commands == 0 for x in d)
-    final = re.search(r"(\d+) steps \(.*real-time factor ([\d.]+), (\d+) overruns.* command latency "
-                      r"p50 ([\d.]+) ms p99 ([\d.]+) ms over (\d+) commands", ros_procs.log(plant))
+    final = parse_closing_line(ros_procs.log(plant))
     assert final, "the plant's closing line"
-    assert int(final.group(1)) >= steps[-1] and int(final.group(3)) >= d[-1].overruns
+    assert final["steps"] >= steps[-1] and final["overruns"] >= d[-1].overruns
     # one accepted command per published state, less those in flight at the start and end
-    assert abs(int(final.group(6)) - int(final.group(1)) / 10) < 30
-    assert float(final.group(4)) <= float(final.group(5)) and float(final.group(5)) < 500
-    print(f"realtime 20 s: median RTF {np.median(rtf):.3f}, overruns {final.group(3)} of {final.group(1)} steps")
+    assert abs(final["commands"] - final["steps"] / 10) < 30
+    assert final["p50_ms"] <= final["p99_ms"] < 500
+    print(f"realtime 20 s: median RTF {np.median(rtf):.3f}, overruns {final['overruns']:.0f} of {final['steps']:.0f} steps")

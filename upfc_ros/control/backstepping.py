@@ -87,11 +87,7 @@ class BackstepperDamper(Controller):
         self._u0: np.ndarray | None = None  # converter phases measured at the last update
         self.phi_hold = self.phi0
         self.last: dict[str, float] = {}
-        # Evaluate the model once now: numba reads a kernel's compiled code from its cache
-        # at the first call, 0.25-0.4 s of CPU measured in a node on the 2-core machine,
-        # which would otherwise stall the first update in a running (lockstep) graph.
-        self.model.f(self.model.x0, self.model.cmd0)
-        self.model.electrical_power(self.model.x0, self.model.cmd0)
+        self.model.load_kernels()  # not in the first update: it stalled a lockstep graph
 
     # ----------------------------------------------------------- the measured states
     def _angle(self, delta: np.ndarray) -> float:

@@ -234,6 +234,17 @@ class Simulator:
             cb(ev)
 
     # ------------------------------------------------------------------ stepping
+    def load_kernels(self) -> None:
+        """Call the compiled kernels of stepping and of model evaluation once, on copies
+        (no state changes): numba reads a kernel's machine code from its cache at the
+        first call, 0.25-0.4 s of CPU measured in a node, which a process on the 1 ms path
+        (the plant, a model-based controller) pays here rather than in a running graph."""
+        om, a0, cf, mn, mp, us, uf, up = self._args()
+        K.rk4_step(self.x.copy(), self.cmd.copy(), self.dt, om, a0, cf, mn, mp, us, uf, up, self.uguess.copy())
+        K.out_of_step(self.x, mp, len(self.machine_names), self._ref_angle, self._out_of_step.copy())
+        self.f(self.x, self.cmd)
+        self.electrical_power(self.x, self.cmd)
+
     def step(self, n: int = 1) -> None:
         """Advance ``n`` steps with the current command, executing due events."""
         om, _, _, _, _, _, _, _ = self._args()

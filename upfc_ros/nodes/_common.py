@@ -102,7 +102,7 @@ def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
     """Init rclpy, build the node, spin until SIGINT/SIGTERM; return an exit status.
 
     A node with a ``drive(executor)`` method is handed the executor first and runs it
-    from its own loop (the lockstep plant: its stepping loop and its callbacks then share
+    from its own loop (the plant: its stepping loop and its callbacks then share
     one thread, with no hand-over between threads on the 1 ms path)."""
     import rclpy
     from rclpy.executors import ExternalShutdownException

@@ -67,11 +67,6 @@ class StateMessage:
         return msg
 
 
-def snapshot_to_msg(s: GridSnapshot) -> GridState:
-    """A new ``GridState`` holding ``s``."""
-    return StateMessage(s).fill(s)
-
-
 def msg_to_snapshot(msg: GridState) -> GridSnapshot:
     """The snapshot ``msg`` holds; its arrays are views of the message's (no copy)."""
     arrays = {f: np.frombuffer(getattr(msg, f), dtype=np.float64) for f in FLOAT_FIELDS}

@@ -44,6 +44,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import re
 import sys
 import time
 
@@ -52,6 +53,17 @@ from upfc_ros.nodes._common import STOP, guarded, parse_node_args, realtime_prio
 NODE_NAME = "plant"
 POLL_STEPS = 10  # lockstep: serve callbacks at least every this many steps
 REJECTION_LOG_PERIOD = 1.0  # s: rejected commands of one source and kind are logged at most this often
+CLOSING_LINE = re.compile(  # what Plant._summary logs
+    r"(?P<steps>\d+) steps \([\d.]+ s of sim time\) in (?P<wall_s>[\d.]+) s of wall time after step 0: "
+    r"(?P<steps_per_s>\d+) steps/s, real-time factor (?P<rtf>[\d.]+), (?P<overruns>\d+) overruns, "
+    r"(?P<rejected>\d+) rejected commands, command latency p50 (?P<p50_ms>[\d.]+|nan) ms "
+    r"p99 (?P<p99_ms>[\d.]+|nan) ms over (?P<commands>\d+) commands")
+
+
+def parse_closing_line(log: str) -> dict[str, float] | None:
+    """The figures of the last closing line in a plant's log text, or None if it has none."""
+    found = list(CLOSING_LINE.finditer(log))
+    return {k: float(v) for k, v in found[-1].groupdict().items()} if found else None
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -135,7 +147,7 @@ def make_node(o: argparse.Namespace):
             else:
                 self.sim = Simulator(load_case(case_name))
                 self.label = f"case {self.sim.case.name}"
-            Simulator(self.sim.case).step(1)  # compile (or load) the kernel before announcing "up"
+            self.sim.load_kernels()  # before announcing "up"
             c = self.sim.case
             self.arb = ChannelArbiter(c, self.sim.cmd0, self.sim.dt, self.hold_time,
                                       int(par("max_age_steps", o.max_age_steps)), hold=self.mode == "realtime")
@@ -186,8 +198,8 @@ def make_node(o: argparse.Namespace):
             """Run callbacks for up to ``seconds`` (returns after the first one, or after
             a slice in which to look for a stop signal).
 
-            An idle wait wakes about 0.1 ms late on this machine, even for 0 s, so it is
-            not called when the schedule leaves no time."""
+            An idle wait wakes about 0.1 ms late on this machine, even for 0 s, so with no
+            time left in the schedule it is called only every ``POLL_STEPS`` steps."""
             self.spinner.spin_once(timeout_sec=min(max(seconds, 0.0), STOP.SLICE))
 
         def _publish(self, k: int) -> None:
