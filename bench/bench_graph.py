@@ -10,7 +10,12 @@ Runs real processes (``ros2 run upfc_ros ...``) on a private ROS domain:
 2. real time, the same plant and controllers at 1 kHz for ``--realtime-seconds`` of sim
    time; prints the real-time factor, the overruns (share of steps) and the command
    latency p50/p99 over the whole run (publication of a state to the plant taking in the
-   command answering it) from the plant's closing line.
+   command answering it) from the plant's closing line;
+3. the baseline of that real-time figure, in the same command: how late this machine
+   wakes a thread that sleeps to the same absolute 1 ms schedule as the plant (under
+   SCHED_FIFO where permitted, as the plant). A command's round trip crosses four such
+   wake-ups (the DDS receive thread and the executor, in the controller and back in the
+   plant), so their tail bounds the latency's.
 
 Usage: ``. .venv/bin/activate && python bench/bench_graph.py [--realtime-seconds 60]``.
 """
@@ -23,7 +28,10 @@ import signal
 import statistics
 import subprocess
 import tempfile
+import time
 from pathlib import Path
+
+import numpy as np
 
 from upfc_ros.nodes.plant import parse_closing_line
 
@@ -65,10 +73,31 @@ def run_graph(tmp: Path, mode: str, seconds: float, controllers: bool) -> dict[s
     return figures
 
 
+def wake_lateness(seconds: float, period: float = 1e-3) -> np.ndarray:
+    """Lateness (s) of each wake-up of this process's thread sleeping to the absolute
+    schedule ``t0 + k * period`` for ``seconds``, as the plant's loop does in real time
+    (SCHED_FIFO 50 when the privilege exists, else normal scheduling)."""
+    from upfc_ros.nodes._common import realtime_priority
+    realtime_priority(50)
+    n = int(round(seconds / period))
+    late = np.empty(n)
+    t0 = time.monotonic()
+    for k in range(n):
+        target = t0 + (k + 1) * period
+        delay = target - time.monotonic()
+        if delay > 0:
+            time.sleep(delay)
+        late[k] = time.monotonic() - target
+    os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
+    return late
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--lockstep-seconds", type=float, default=5.0, help="sim s per lockstep run (default 5)")
     ap.add_argument("--realtime-seconds", type=float, default=60.0, help="s of the real-time run (default 60)")
+    ap.add_argument("--wake-seconds", type=float, default=20.0,
+                    help="s of the wake-up lateness baseline after the real-time run (default 20, 0: skip)")
     ap.add_argument("--repeats", type=int, default=3, help="lockstep repeats, median reported (default 3)")
     args = ap.parse_args()
     os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
@@ -86,6 +115,12 @@ def main() -> None:
         print(f"real time {args.realtime_seconds:g} s at 1 kHz, plant + regulator + lead-lag: "
               f"{steps} steps, {overruns} overruns ({100 * overruns / steps:.2f} %), RTF {f['rtf']:.3f}, "
               f"command latency p50 {f['p50_ms']:.2f} ms, p99 {f['p99_ms']:.2f} ms")
+    if args.wake_seconds > 0:
+        late = wake_lateness(args.wake_seconds) * 1e3
+        p50, p99, p999 = np.percentile(late, [50, 99, 99.9])
+        print(f"baseline, one thread sleeping to a 1 ms schedule for {args.wake_seconds:g} s: wakes late by "
+              f"p50 {p50:.3f} ms, p99 {p99:.3f} ms, p99.9 {p999:.3f} ms, max {late.max():.3f} ms; "
+              f"{100 * np.mean(late > 0.5):.2f} % of wake-ups later than 0.5 ms")
 
 
 if __name__ == "__main__":

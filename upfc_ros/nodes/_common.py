@@ -76,18 +76,17 @@ STOP = StopSignals()
 
 
 def init_ros(ros_argv: Sequence[str]) -> None:
-    """``rclpy.init`` with :data:`STOP` handling SIGINT/SIGTERM instead of rclpy, and
-    Fast DDS on UDP (loopback) unless ``FASTDDS_BUILTIN_TRANSPORTS`` says otherwise.
+    """``rclpy.init`` with :data:`STOP` handling SIGINT/SIGTERM instead of rclpy.
 
-    Why UDP: the graph is meant to survive SIGKILLed controllers, and with Fast DDS's
-    shared-memory transport a subscriber killed with ``kill -9`` can keep holding the
-    publisher's buffers and starve the other subscribers (eProsima/Fast-DDS#5469, open).
-    UDP delivers a private copy to each subscriber, so a dead one costs the others
-    nothing; the lockstep and real-time figures on this machine did not differ within
-    the noise (docs/graph.md)."""
+    The transports are the middleware's: with ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``
+    (what ``upfc-ros launch``, the tests and the benchmarks set) rmw_fastrtps configures
+    shared memory plus UDP on loopback itself and ignores ``FASTDDS_BUILTIN_TRANSPORTS``
+    and XML transport profiles (measured: its ``dds.shm`` receive threads carry the
+    data). A UDP-only override applied only outside LOCALHOST, so it was dropped: one
+    transport set everywhere. The kill test SIGKILLs every controller in turn on shared
+    memory and the others keep their schedule (docs/graph.md)."""
     import rclpy
     from rclpy.signals import SignalHandlerOptions
-    os.environ.setdefault("FASTDDS_BUILTIN_TRANSPORTS", "UDPv4")
     STOP.install()
     rclpy.init(args=list(ros_argv), signal_handler_options=SignalHandlerOptions.NO)
 
