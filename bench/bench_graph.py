@@ -59,7 +59,8 @@ def run_graph(tmp: Path, mode: str, seconds: float, controllers: bool) -> dict[s
     extra = []
     if controllers:
         for exe, name in (("ac_dc_regulator", "regulator"), ("lead_lag_damper", "damper")):
-            procs.append(start([exe, "--scenario", "two_machine_leadlag", "--controller", name],
+            qos = ["--state-reliability", "best_effort"] if mode == "realtime" else []  # as launch does
+            procs.append(start([exe, "--scenario", "two_machine_leadlag", "--controller", name, *qos],
                                tmp / f"{mode}_{name}.log"))
         extra = ["--min-subscribers", "2"] + (["--expect", "regulator,damper"] if mode == "lockstep" else [])
     log = tmp / f"{mode}_plant.log"

@@ -54,6 +54,18 @@ def start_controllers(ros_procs, scenario: str, names, wait_estimate: bool = Tru
     return procs
 
 
+def subscription_reliability(ros_node, topic: str, node_name: str, procs=None):
+    """The QoS reliability of ``node_name``'s subscription to ``topic``, as discovered."""
+    found = []
+
+    def discovered():
+        found[:] = [i.qos_profile.reliability for i in ros_node.node.get_subscriptions_info_by_topic(topic)
+                    if i.node_name == node_name]
+        return bool(found)
+    ros_node.spin_until(discovered, 30, f"{node_name}'s subscription to {topic}", procs)
+    return found[0]
+
+
 def wait_exit(ros_node, proc, timeout, what):
     ros_node.spin_until(lambda: proc.poll() is not None, timeout, what)
     assert proc.returncode == 0, f"{what}: exit status {proc.returncode}"
@@ -247,6 +259,11 @@ def _lockstep_run(ros_procs, ros_node, tmp_path, tag: str, rogue: bool):
                             "--duration", "5.0", "--expect", ",".join(names), "--min-subscribers", "3",
                             "--max-age-steps", "100", "--trajectory-out", str(npz))
     sent = probes = 0
+    if not rogue:  # lockstep needs every state and every answer: reliable both ways
+        from rclpy.qos import ReliabilityPolicy as R
+        alive = lambda: ros_procs.check_alive(plant)  # noqa: E731
+        assert subscription_reliability(ros_node, "/upfc/command", "plant", alive) == R.RELIABLE
+        assert subscription_reliability(ros_node, "/grid/state", "damper", alive) == R.RELIABLE
     if rogue:
         ros_node.wait_matched(pub, 30)
         # The writer matching the plant's reader is not the reader matching the writer
@@ -290,11 +307,16 @@ def test_bad_commands_are_rejected_counted_and_change_nothing(ros_procs, ros_nod
 
 def test_realtime_run_publishes_consistent_diagnostics(ros_procs, ros_node):
     from upfc_ros.nodes.plant import parse_closing_line
+    from rclpy.qos import ReliabilityPolicy
     lis = Listener(ros_node)
-    damper = ros_procs.start(TYPES["lead_lag"], "--case", "two_machine")
+    damper = ros_procs.start(TYPES["lead_lag"], "--case", "two_machine", "--state-reliability", "best_effort")
     plant = ros_procs.start("plant", "--case", "two_machine", "--mode", "realtime", "--decimation", "10",
                             "--min-subscribers", "2")
     alive = lambda: ros_procs.check_alive(plant) and ros_procs.check_alive(damper)  # noqa: E731
+    # real time: the freshest state and the latest command, no acknowledgements
+    assert subscription_reliability(ros_node, "/upfc/command", "plant", alive) == ReliabilityPolicy.BEST_EFFORT
+    assert (subscription_reliability(ros_node, "/grid/state", "lead_lag_damper", alive)
+            == ReliabilityPolicy.BEST_EFFORT)
     t0 = time.monotonic()
     ros_node.spin_until(lambda: time.monotonic() - t0 > 20.0, 30, "20 s of real time", alive)
     assert ros_procs.stop(plant) == 0

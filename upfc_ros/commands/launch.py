@@ -99,6 +99,8 @@ def graph_commands(sc, mode: str, duration: float, decimation: int, trajectory_o
         args = ["--scenario", sc.source_file, "--controller", c.name]
         if has_estimator and c.type != "parameter_estimator":
             args.append("--wait-estimate")
+        if mode == "realtime":
+            args += ["--state-reliability", "best_effort"]  # the freshest state, no acknowledgements
         out.append((c.name, c.type, args))
     plant = ["--scenario", sc.source_file, "--mode", mode, "--duration", str(duration),
              "--decimation", str(decimation), "--min-subscribers", str(len(out))]

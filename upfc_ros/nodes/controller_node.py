@@ -47,6 +47,10 @@ def build_parser(kind: str) -> argparse.ArgumentParser:
     p.add_argument("--start-time", type=float, default=math.nan,
                    help="sim s at which it activates (default: the scenario entry's, else at once)")
     p.add_argument("--stop-time", type=float, default=math.inf, help="sim s after which it stops (default never)")
+    p.add_argument("--state-reliability", choices=("reliable", "best_effort"), default="reliable",
+                   help="QoS reliability of the /grid/state subscription (default reliable, which lockstep "
+                        "needs; `upfc-ros launch --mode realtime` sets best_effort: a state is superseded "
+                        "1 ms later, so retransmitting it is useless and its acknowledgements cost wake-ups)")
     p.add_argument("--wait-estimate", action="store_true",
                    help="wait for the estimate answering the previous step (lockstep exactness)")
     return p
@@ -114,8 +118,16 @@ def make_node(kind: str, o: argparse.Namespace):
             self.est_pub = self.create_publisher(ParameterEstimate, "/upfc/estimate", rel)
             # Only the newest state matters: in real time a controller that falls behind
             # acts on the freshest measurement instead of working through a backlog; in
-            # lockstep the plant publishes the next state only after every answer.
-            latest = QoSProfile(depth=1, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
+            # lockstep the plant publishes the next state only after every answer (and
+            # needs every one delivered: reliable). Best effort in real time halved the
+            # DDS wake-ups per state (no acknowledgements) and cut the command latency's
+            # p99 (docs/graph.md, "Measured").
+            reliability = str(self.declare_parameter("state_reliability", o.state_reliability).value)
+            if reliability not in ("reliable", "best_effort"):
+                raise ValueError(f"parameter state_reliability must be reliable or best_effort, not {reliability!r}")
+            latest = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
+                                reliability=ReliabilityPolicy.RELIABLE if reliability == "reliable"
+                                else ReliabilityPolicy.BEST_EFFORT)
             self.create_subscription(GridState, "/grid/state", self.on_state, latest)
             self.create_subscription(ParameterEstimate, "/upfc/estimate", self.on_estimate, rel)
             self.create_subscription(RegulatorReference, "/upfc/reference", self.on_reference, rel)

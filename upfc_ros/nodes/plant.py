@@ -21,7 +21,8 @@ Modes:
 * ``realtime``: one step per ``dt`` of wall time on an absolute schedule
   ``t0 + k*dt`` (no drift): a late step is followed at once by the next (catch-up)
   and counted as an overrun; more than ``max_lag`` behind, the schedule is re-anchored.
-  The latest accepted value of each channel is applied.
+  The latest accepted value of each channel is applied, so commands are taken
+  best effort (a lost one is superseded 1 ms later; no acknowledgements).
 * ``lockstep``: after publishing the state of step ``k`` the plant waits until every
   joined controller has answered ``k`` (a controller that is not due answers with an
   empty command), then applies the merged command and integrates. With nothing to wait
@@ -158,7 +159,12 @@ def make_node(o: argparse.Namespace):
             self.state_pub = self.create_publisher(GridState, "/grid/state", rel)
             self.event_pub = self.create_publisher(GridEvent, "/grid/executed_events", rel)
             self.diag_pub = self.create_publisher(PlantDiagnostics, "/grid/diagnostics", QoSProfile(depth=10))
-            self.create_subscription(UpfcCommand, "/upfc/command", self.on_command, rel)
+            # Real time applies the latest command of each channel: a lost one is superseded
+            # by the next, 1 ms later, so its retransmission is useless and the
+            # acknowledgements cost wake-ups; lockstep waits for every answer.
+            commands = rel if self.mode == "lockstep" else QoSProfile(
+                depth=1000, reliability=ReliabilityPolicy.BEST_EFFORT, history=HistoryPolicy.KEEP_LAST)
+            self.create_subscription(UpfcCommand, "/upfc/command", self.on_command, commands)
             self.create_subscription(GridEvent, "/grid/events", self.on_event, rel)
             self.create_service(ApplyEvent, "/grid/apply_event", self.on_apply_event)
             self.sim.listeners.append(lambda ev: self.event_pub.publish(convert.event_to_msg(ev)))
