@@ -23,6 +23,7 @@ Usage: ``. .venv/bin/activate && python bench/bench_graph.py [--realtime-seconds
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import signal
 import statistics
@@ -33,7 +34,11 @@ from pathlib import Path
 
 import numpy as np
 
+from upfc_ros.commands.launch import graph_commands
 from upfc_ros.nodes.plant import parse_closing_line
+from upfc_ros.scenario import load_scenario
+
+SCENARIO = "two_machine_leadlag"  # plant + AC/DC regulator + lead-lag damper, all at 1 ms
 
 
 def start(args: list[str], log: Path) -> subprocess.Popen:
@@ -53,21 +58,19 @@ def stop(procs: list[subprocess.Popen]) -> None:
 
 
 def run_graph(tmp: Path, mode: str, seconds: float, controllers: bool) -> dict[str, float]:
-    """Run the plant (and the regulator and lead-lag) for ``seconds`` of sim time in
-    ``mode``; return the figures of the plant's closing line."""
-    procs = []
-    extra = []
-    if controllers:
-        for exe, name in (("ac_dc_regulator", "regulator"), ("lead_lag_damper", "damper")):
-            qos = ["--state-reliability", "best_effort"] if mode == "realtime" else []  # as launch does
-            procs.append(start([exe, "--scenario", "two_machine_leadlag", "--controller", name, *qos],
-                               tmp / f"{mode}_{name}.log"))
-        extra = ["--min-subscribers", "2"] + (["--expect", "regulator,damper"] if mode == "lockstep" else [])
-    log = tmp / f"{mode}_plant.log"
-    plant = start(["plant", "--scenario", "two_machine_leadlag", "--mode", mode,
-                   "--duration", str(seconds), *extra], log)
+    """Run ``two_machine_leadlag``'s plant (and its regulator and lead-lag) for
+    ``seconds`` of sim time in ``mode``, started as ``upfc-ros launch`` starts them
+    (:func:`~upfc_ros.commands.launch.graph_commands`); return the figures of the
+    plant's closing line."""
+    sc = load_scenario(SCENARIO)
+    if not controllers:
+        sc = dataclasses.replace(sc, controllers=())
+    procs = {name: start([exe, *args], tmp / f"{mode}_{name}.log")
+             for name, exe, args in graph_commands(sc, mode, seconds, decimation=1)}
+    plant = procs.pop("plant")
     plant.wait(600)
-    stop(procs)
+    stop(list(procs.values()))
+    log = tmp / f"{mode}_plant.log"
     figures = parse_closing_line(log.read_text())
     if figures is None:
         raise RuntimeError(f"no closing line in {log}")

@@ -122,12 +122,11 @@ def make_node(kind: str, o: argparse.Namespace):
             # needs every one delivered: reliable). Best effort in real time halved the
             # DDS wake-ups per state (no acknowledgements) and cut the command latency's
             # p99 (docs/graph.md, "Measured").
+            policies = {"reliable": ReliabilityPolicy.RELIABLE, "best_effort": ReliabilityPolicy.BEST_EFFORT}
             reliability = str(self.declare_parameter("state_reliability", o.state_reliability).value)
-            if reliability not in ("reliable", "best_effort"):
+            if reliability not in policies:
                 raise ValueError(f"parameter state_reliability must be reliable or best_effort, not {reliability!r}")
-            latest = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST,
-                                reliability=ReliabilityPolicy.RELIABLE if reliability == "reliable"
-                                else ReliabilityPolicy.BEST_EFFORT)
+            latest = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST, reliability=policies[reliability])
             self.create_subscription(GridState, "/grid/state", self.on_state, latest)
             self.create_subscription(ParameterEstimate, "/upfc/estimate", self.on_estimate, rel)
             self.create_subscription(RegulatorReference, "/upfc/reference", self.on_reference, rel)
