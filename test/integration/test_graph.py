@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import os
 import re
 import subprocess
 import sys
@@ -64,6 +65,23 @@ def subscription_reliability(ros_node, topic: str, node_name: str, procs=None):
         return bool(found)
     ros_node.spin_until(discovered, 30, f"{node_name}'s subscription to {topic}", procs)
     return found[0]
+
+
+def dds_thread_scheduling(pid: int) -> set[tuple[int, int]]:
+    """``(policy, priority)`` of a process's main thread and its DDS threads (``dds.*``;
+    not the thread pools NumPy starts at import, before ``rclpy.init``)."""
+    found = set()
+    for tid in os.listdir(f"/proc/{pid}/task"):
+        comm = open(f"/proc/{pid}/task/{tid}/comm").read().strip()
+        if int(tid) == pid or comm.startswith("dds."):
+            found.add((os.sched_getscheduler(int(tid)), os.sched_getparam(int(tid)).sched_priority))
+    return found
+
+
+def may_use_fifo() -> bool:
+    """Whether a process of this user may take SCHED_FIFO (the privilege the nodes ask for)."""
+    probe = "import os; os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(10))"
+    return subprocess.run([sys.executable, "-c", probe], capture_output=True).returncode == 0
 
 
 def wait_exit(ros_node, proc, timeout, what):
@@ -309,7 +327,8 @@ def test_realtime_run_publishes_consistent_diagnostics(ros_procs, ros_node):
     from upfc_ros.nodes.plant import parse_closing_line
     from rclpy.qos import ReliabilityPolicy
     lis = Listener(ros_node)
-    damper = ros_procs.start(TYPES["lead_lag"], "--case", "two_machine", "--state-reliability", "best_effort")
+    damper = ros_procs.start(TYPES["lead_lag"], "--case", "two_machine", "--state-reliability", "best_effort",
+                             "--rt-priority", "10")
     plant = ros_procs.start("plant", "--case", "two_machine", "--mode", "realtime", "--decimation", "10",
                             "--min-subscribers", "2")
     alive = lambda: ros_procs.check_alive(plant) and ros_procs.check_alive(damper)  # noqa: E731
@@ -317,6 +336,13 @@ def test_realtime_run_publishes_consistent_diagnostics(ros_procs, ros_node):
     assert subscription_reliability(ros_node, "/upfc/command", "plant", alive) == ReliabilityPolicy.BEST_EFFORT
     assert (subscription_reliability(ros_node, "/grid/state", "lead_lag_damper", alive)
             == ReliabilityPolicy.BEST_EFFORT)
+    # every thread of each process, its DDS threads included, under SCHED_FIFO, the plant's above
+    if may_use_fifo():
+        assert dds_thread_scheduling(plant.pid) == {(os.SCHED_FIFO, 50)}
+        assert dds_thread_scheduling(damper.pid) == {(os.SCHED_FIFO, 10)}
+    else:
+        for proc in (plant, damper):
+            assert "no SCHED_FIFO priority" in ros_procs.log(proc)
     t0 = time.monotonic()
     ros_node.spin_until(lambda: time.monotonic() - t0 > 20.0, 30, "20 s of real time", alive)
     assert ros_procs.stop(plant) == 0

@@ -1,5 +1,6 @@
 """How `upfc-ros launch` turns a scenario into processes (no ROS needed)."""
 from upfc_ros.commands.launch import graph_commands
+from upfc_ros.nodes.plant import build_parser
 from upfc_ros.scenario import load_scenario
 
 
@@ -8,14 +9,15 @@ def _controllers(mode: str):
     return [(name, args) for name, exe, args in graph_commands(sc, mode, 1.0, 1) if exe != "plant"]
 
 
-def test_realtime_controllers_take_the_state_best_effort():
+def test_realtime_controllers_take_the_state_best_effort_under_fifo_below_the_plant():
     ctrl = _controllers("realtime")
     assert {n for n, _ in ctrl} == {"regulator", "damper"}
     for _, args in ctrl:
-        i = args.index("--state-reliability")
-        assert args[i + 1] == "best_effort"
+        assert args[args.index("--state-reliability") + 1] == "best_effort"
+        assert args[args.index("--rt-priority") + 1] == "10"
+    assert build_parser().parse_args([]).rt_priority == 50  # the plant's, above
 
 
-def test_lockstep_controllers_keep_the_reliable_default():
+def test_lockstep_controllers_keep_the_reliable_default_and_normal_scheduling():
     for _, args in _controllers("lockstep"):
-        assert "--state-reliability" not in args
+        assert "--state-reliability" not in args and "--rt-priority" not in args

@@ -23,6 +23,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from ..nodes.controller_node import REALTIME_PRIORITY
+
 
 def register(sub: argparse._SubParsersAction) -> None:
     p = sub.add_parser(
@@ -100,7 +102,8 @@ def graph_commands(sc, mode: str, duration: float, decimation: int, trajectory_o
         if has_estimator and c.type != "parameter_estimator":
             args.append("--wait-estimate")
         if mode == "realtime":
-            args += ["--state-reliability", "best_effort"]  # the freshest state, no acknowledgements
+            args += ["--state-reliability", "best_effort",  # the freshest state, no acknowledgements
+                     "--rt-priority", str(REALTIME_PRIORITY)]  # every thread under SCHED_FIFO, below the plant
         out.append((c.name, c.type, args))
     plant = ["--scenario", sc.source_file, "--mode", mode, "--duration", str(duration),
              "--decimation", str(decimation), "--min-subscribers", str(len(out))]

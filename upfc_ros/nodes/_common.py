@@ -75,8 +75,14 @@ class StopSignals:
 STOP = StopSignals()
 
 
-def init_ros(ros_argv: Sequence[str]) -> None:
+def init_ros(ros_argv: Sequence[str], rt_priority: int = 0) -> str:
     """``rclpy.init`` with :data:`STOP` handling SIGINT/SIGTERM instead of rclpy.
+
+    With ``rt_priority > 0`` the calling thread first goes to SCHED_FIFO at that
+    priority, so that every thread the middleware starts from then on (the DDS receive
+    and event threads) inherits it: a real-time graph runs all its threads under the
+    real-time scheduler, the plant's above the controllers' (docs/graph.md, "How the
+    processes run"). Returns a warning text when that privilege is missing, else ``""``.
 
     The transports are the middleware's: with ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``
     (what ``upfc-ros launch``, the tests and the benchmarks set) rmw_fastrtps configures
@@ -87,8 +93,10 @@ def init_ros(ros_argv: Sequence[str]) -> None:
     memory and the others keep their schedule (docs/graph.md)."""
     import rclpy
     from rclpy.signals import SignalHandlerOptions
+    warning = realtime_priority(rt_priority)
     STOP.install()
     rclpy.init(args=list(ros_argv), signal_handler_options=SignalHandlerOptions.NO)
+    return warning
 
 
 def running() -> bool:
@@ -97,8 +105,9 @@ def running() -> bool:
     return not STOP.requested and rclpy.ok()
 
 
-def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
-    """Init rclpy, build the node, spin until SIGINT/SIGTERM; return an exit status.
+def spin_node(make_node: Callable, ros_argv: Sequence[str], rt_priority: int = 0) -> int:
+    """Init rclpy (its threads under SCHED_FIFO ``rt_priority``, see :func:`init_ros`),
+    build the node, spin until SIGINT/SIGTERM; return an exit status.
 
     A node with a ``drive(executor)`` method is handed the executor first and runs it
     from its own loop (the plant: its stepping loop and its callbacks then share
@@ -107,11 +116,13 @@ def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
     from rclpy.executors import ExternalShutdownException
     from rclpy.experimental import EventsExecutor
 
-    init_ros(ros_argv)
+    warning = init_ros(ros_argv, rt_priority)
     node = None
     status = 0
     try:
         node = make_node()
+        if warning:
+            node.get_logger().warning(warning)
         # Everything built so far (modules, the model, the node) lives as long as the
         # process: move it out of the collector's view, so that a full collection does
         # not walk ~70 000 objects (20 ms measured) inside a 1 ms loop.
@@ -145,9 +156,10 @@ def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
 
 def realtime_priority(priority: int) -> str:
     """Run the calling thread under SCHED_FIFO at ``priority`` (0: leave it alone), so
-    that it wakes on time when every core is busy (the plant's one thread; giving the
-    controllers FIFO too was measured worse: they then starve the plant). Returns a warning text when the
-    privilege is missing (the thread then keeps normal scheduling), else ``""``."""
+    that it wakes on time when every core is busy. Threads it starts afterwards inherit
+    the policy (glibc's default ``PTHREAD_INHERIT_SCHED``), which :func:`init_ros` uses.
+    Returns a warning text when the privilege is missing (the thread then keeps normal
+    scheduling), else ``""``."""
     if priority <= 0:
         return ""
     try:

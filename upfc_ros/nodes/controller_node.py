@@ -26,6 +26,7 @@ import time
 from upfc_ros.nodes._common import guarded, parse_node_args, spin_node
 
 TYPES = ("ac_dc_regulator", "lead_lag_damper", "backstepping_damper", "parameter_estimator")
+REALTIME_PRIORITY = 10  # SCHED_FIFO of a real-time graph's controllers: above normal processes, below the plant
 SLOW_UPDATE = 0.05  # s: an update slower than this is logged (it stalls a lockstep graph)
 
 
@@ -51,6 +52,11 @@ def build_parser(kind: str) -> argparse.ArgumentParser:
                    help="QoS reliability of the /grid/state subscription (default reliable, which lockstep "
                         "needs; `upfc-ros launch --mode realtime` sets best_effort: a state is superseded "
                         "1 ms later, so retransmitting it is useless and its acknowledgements cost wake-ups)")
+    p.add_argument("--rt-priority", type=int, default=0,
+                   help="SCHED_FIFO priority of every thread of the process, the DDS threads included "
+                        "(default 0: normal scheduling; `upfc-ros launch --mode realtime` sets "
+                        f"{REALTIME_PRIORITY}, below the plant's 50; an option, not a parameter: the threads "
+                        "start before parameters are read)")
     p.add_argument("--wait-estimate", action="store_true",
                    help="wait for the estimate answering the previous step (lockstep exactness)")
     return p
@@ -224,7 +230,7 @@ def make_node(kind: str, o: argparse.Namespace):
 
 def _main(kind: str, argv=None) -> int:
     options, ros_argv = parse_node_args(build_parser(kind), argv)
-    return spin_node(lambda: make_node(kind, options), ros_argv)
+    return spin_node(lambda: make_node(kind, options), ros_argv, options.rt_priority)
 
 
 def ac_dc_regulator(argv=None) -> int:

@@ -36,9 +36,10 @@ Modes:
 One thread does everything: the stepping loop runs the executor itself while it waits
 (:meth:`Plant.drive`), for the next slot in real time or for the answers in lockstep, so
 commands are taken in and the next step starts with no hand-over between threads and
-no lock. In real time that one thread runs under SCHED_FIFO where the privilege exists
-(``rt_priority``); measured against a stepping thread beside the executor's thread, it
-halved the overruns (docs/graph.md, "Measured").
+no lock; measured against a stepping thread beside the executor's thread, it halved the
+overruns. In real time the process runs under SCHED_FIFO where the privilege exists
+(``--rt-priority``, set before ``rclpy.init`` so that the DDS threads inherit it; the
+controllers run below it, docs/graph.md, "How the processes run").
 """
 
 from __future__ import annotations
@@ -49,7 +50,7 @@ import re
 import sys
 import time
 
-from upfc_ros.nodes._common import STOP, guarded, parse_node_args, realtime_priority, running, spin_node
+from upfc_ros.nodes._common import STOP, guarded, parse_node_args, running, spin_node
 
 NODE_NAME = "plant"
 POLL_STEPS = 10  # lockstep: serve callbacks at least every this many steps
@@ -95,7 +96,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-lag", type=float, default=0.1,
                    help="realtime: re-anchor the schedule when this many s behind (default 0.1)")
     p.add_argument("--rt-priority", type=int, default=50,
-                   help="realtime: SCHED_FIFO priority of the plant's thread, 0 = normal scheduling (default 50)")
+                   help="with --mode realtime: SCHED_FIFO priority of every thread of the process, the DDS "
+                        "threads included, 0 = normal scheduling (default 50; an option, not a parameter: "
+                        "the threads start before parameters are read)")
     p.add_argument("--trajectory-out", default="", help="write the published snapshots to this .npz at the end")
     p.add_argument("--no-clock", action="store_true", help="do not publish /clock")
     return p
@@ -137,7 +140,6 @@ def make_node(o: argparse.Namespace):
             self.duration = float(par("duration", o.duration))
             self.max_lag = float(par("max_lag", o.max_lag))
             self.traj_out = str(par("trajectory_out", o.trajectory_out))
-            self.rt_priority = int(par("rt_priority", o.rt_priority))
             self.publish_clock = not bool(par("no_clock", o.no_clock))
             if self.decimation < 1:
                 raise ValueError("parameter decimation must be >= 1")
@@ -248,17 +250,7 @@ def make_node(o: argparse.Namespace):
                     return
                 self._idle(0.05)
 
-        def _realtime_priority(self) -> None:
-            """Realtime mode: run the plant's thread under SCHED_FIFO so that it wakes on
-            time even when controllers keep every core busy; without the privilege, say so
-            and go on at normal priority."""
-            if self.mode == "realtime":
-                warning = realtime_priority(self.rt_priority)
-                if warning:
-                    self.get_logger().warning(warning)
-
         def _loop(self) -> None:
-            self._realtime_priority()
             self._wait_for_subscribers()
             sim, dt = self.sim, self.sim.dt
             n_end = int(round(self.duration / dt)) if self.duration > 0 else None
@@ -469,7 +461,8 @@ def make_node(o: argparse.Namespace):
 
 def main(argv=None) -> int:
     options, ros_argv = parse_node_args(build_parser(), argv)
-    return spin_node(lambda: make_node(options), ros_argv)
+    priority = options.rt_priority if options.mode == "realtime" else 0
+    return spin_node(lambda: make_node(options), ros_argv, priority)
 
 
 if __name__ == "__main__":
