@@ -21,3 +21,10 @@ def test_realtime_controllers_take_the_state_best_effort_under_fifo_below_the_pl
 def test_lockstep_controllers_keep_the_reliable_default_and_normal_scheduling():
     for _, args in _controllers("lockstep"):
         assert "--state-reliability" not in args and "--rt-priority" not in args
+
+
+def test_realtime_recorder_runs_between_the_plant_and_the_controllers():
+    sc = load_scenario("two_machine_leadlag")
+    for mode, expected in (("realtime", ["--rt-priority", "20"]), ("lockstep", [])):
+        recorder = [args for name, exe, args in graph_commands(sc, mode, 1.0, 1, record=True) if exe == "recorder"]
+        assert recorder == [expected], mode

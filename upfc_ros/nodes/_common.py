@@ -10,6 +10,14 @@ import traceback
 from typing import Callable, Sequence
 
 
+# SCHED_FIFO priorities of a real-time graph's processes (every thread, see init_ros):
+# when the two cores are short, the plant's schedule goes first, then the record, then
+# the controllers (which act on the freshest state when they fall behind).
+PLANT_PRIORITY = 50
+RECORDER_PRIORITY = 20
+CONTROLLER_PRIORITY = 10
+
+
 def parse_node_args(parser: argparse.ArgumentParser, argv: Sequence[str] | None = None):
     """Parse the node's own options; return ``(options, ros_argv)``.
 

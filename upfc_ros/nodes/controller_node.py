@@ -23,10 +23,9 @@ import math
 import sys
 import time
 
-from upfc_ros.nodes._common import guarded, parse_node_args, spin_node
+from upfc_ros.nodes._common import CONTROLLER_PRIORITY, PLANT_PRIORITY, guarded, parse_node_args, spin_node
 
 TYPES = ("ac_dc_regulator", "lead_lag_damper", "backstepping_damper", "parameter_estimator")
-REALTIME_PRIORITY = 10  # SCHED_FIFO of a real-time graph's controllers: above normal processes, below the plant
 SLOW_UPDATE = 0.05  # s: an update slower than this is logged (it stalls a lockstep graph)
 
 
@@ -55,7 +54,7 @@ def build_parser(kind: str) -> argparse.ArgumentParser:
     p.add_argument("--rt-priority", type=int, default=0,
                    help="SCHED_FIFO priority of every thread of the process, the DDS threads included "
                         "(default 0: normal scheduling; `upfc-ros launch --mode realtime` sets "
-                        f"{REALTIME_PRIORITY}, below the plant's 50; an option, not a parameter: the threads "
+                        f"{CONTROLLER_PRIORITY}, below the plant's {PLANT_PRIORITY}; an option, not a parameter: the threads "
                         "start before parameters are read)")
     p.add_argument("--wait-estimate", action="store_true",
                    help="wait for the estimate answering the previous step (lockstep exactness)")

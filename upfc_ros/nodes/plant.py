@@ -50,7 +50,7 @@ import re
 import sys
 import time
 
-from upfc_ros.nodes._common import STOP, guarded, parse_node_args, running, spin_node
+from upfc_ros.nodes._common import PLANT_PRIORITY, STOP, guarded, parse_node_args, running, spin_node
 
 NODE_NAME = "plant"
 POLL_STEPS = 10  # lockstep: serve callbacks at least every this many steps
@@ -95,10 +95,10 @@ def build_parser() -> argparse.ArgumentParser:
                    help="reject commands answering a step older than this (default 1000)")
     p.add_argument("--max-lag", type=float, default=0.1,
                    help="realtime: re-anchor the schedule when this many s behind (default 0.1)")
-    p.add_argument("--rt-priority", type=int, default=50,
+    p.add_argument("--rt-priority", type=int, default=PLANT_PRIORITY,
                    help="with --mode realtime: SCHED_FIFO priority of every thread of the process, the DDS "
-                        "threads included, 0 = normal scheduling (default 50; an option, not a parameter: "
-                        "the threads start before parameters are read)")
+                        f"threads included, 0 = normal scheduling (default {PLANT_PRIORITY}; an option, not a "
+                        "parameter: the threads start before parameters are read)")
     p.add_argument("--trajectory-out", default="", help="write the published snapshots to this .npz at the end")
     p.add_argument("--no-clock", action="store_true", help="do not publish /clock")
     return p
