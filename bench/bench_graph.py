@@ -80,9 +80,10 @@ def run_graph(tmp: Path, mode: str, seconds: float, controllers: bool) -> dict[s
 def wake_lateness(seconds: float, period: float = 1e-3) -> np.ndarray:
     """Lateness (s) of each wake-up of this process's thread sleeping to the absolute
     schedule ``t0 + k * period`` for ``seconds``, as the plant's loop does in real time
-    (SCHED_FIFO 50 when the privilege exists, else normal scheduling)."""
-    from upfc_ros.nodes._common import realtime_priority
-    realtime_priority(50)
+    (under the plant's SCHED_FIFO priority when the privilege exists, else normal
+    scheduling)."""
+    from upfc_ros.nodes._common import PLANT_PRIORITY, process_priority
+    process_priority(PLANT_PRIORITY)
     n = int(round(seconds / period))
     late = np.empty(n)
     t0 = time.monotonic()
@@ -92,7 +93,7 @@ def wake_lateness(seconds: float, period: float = 1e-3) -> np.ndarray:
         if delay > 0:
             time.sleep(delay)
         late[k] = time.monotonic() - target
-    os.sched_setscheduler(0, os.SCHED_OTHER, os.sched_param(0))
+    process_priority(0)
     return late
 
 

@@ -67,15 +67,11 @@ def subscription_reliability(ros_node, topic: str, node_name: str, procs=None):
     return found[0]
 
 
-def dds_thread_scheduling(pid: int) -> set[tuple[int, int]]:
-    """``(policy, priority)`` of a process's main thread and its DDS threads (``dds.*``;
-    not the thread pools NumPy starts at import, before ``rclpy.init``)."""
-    found = set()
-    for tid in os.listdir(f"/proc/{pid}/task"):
-        comm = open(f"/proc/{pid}/task/{tid}/comm").read().strip()
-        if int(tid) == pid or comm.startswith("dds."):
-            found.add((os.sched_getscheduler(int(tid)), os.sched_getparam(int(tid)).sched_priority))
-    return found
+def thread_scheduling(pid: int) -> set[tuple[int, int]]:
+    """``(policy, priority)`` of every thread of a process (its DDS threads among them)."""
+    tids = [int(t) for t in os.listdir(f"/proc/{pid}/task")]
+    assert any(open(f"/proc/{pid}/task/{t}/comm").read().startswith("dds.") for t in tids)
+    return {(os.sched_getscheduler(t), os.sched_getparam(t).sched_priority) for t in tids}
 
 
 def may_use_fifo() -> bool:
@@ -338,8 +334,8 @@ def test_realtime_run_publishes_consistent_diagnostics(ros_procs, ros_node):
             == ReliabilityPolicy.BEST_EFFORT)
     # every thread of each process, its DDS threads included, under SCHED_FIFO, the plant's above
     if may_use_fifo():
-        assert dds_thread_scheduling(plant.pid) == {(os.SCHED_FIFO, 50)}
-        assert dds_thread_scheduling(damper.pid) == {(os.SCHED_FIFO, 10)}
+        assert thread_scheduling(plant.pid) == {(os.SCHED_FIFO, 50)}
+        assert thread_scheduling(damper.pid) == {(os.SCHED_FIFO, 10)}
     else:
         for proc in (plant, damper):
             assert "no SCHED_FIFO priority" in ros_procs.log(proc)

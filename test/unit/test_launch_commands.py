@@ -23,8 +23,11 @@ def test_lockstep_controllers_keep_the_reliable_default_and_normal_scheduling():
         assert "--state-reliability" not in args and "--rt-priority" not in args
 
 
-def test_realtime_recorder_runs_between_the_plant_and_the_controllers():
+
+def test_a_recorded_realtime_run_keeps_the_controllers_and_the_recorder_at_normal_priority():
     sc = load_scenario("two_machine_leadlag")
-    for mode, expected in (("realtime", ["--rt-priority", "20"]), ("lockstep", [])):
-        recorder = [args for name, exe, args in graph_commands(sc, mode, 1.0, 1, record=True) if exe == "recorder"]
-        assert recorder == [expected], mode
+    cmds = graph_commands(sc, "realtime", 1.0, 1, record=True)
+    assert [args for _, exe, args in cmds if exe == "recorder"] == [[]]
+    for _, exe, args in cmds:
+        if exe not in ("recorder", "plant"):
+            assert "--rt-priority" not in args and args[args.index("--state-reliability") + 1] == "best_effort"

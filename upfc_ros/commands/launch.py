@@ -23,7 +23,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from ..nodes._common import CONTROLLER_PRIORITY, PLANT_PRIORITY, RECORDER_PRIORITY
+from ..nodes._common import CONTROLLER_PRIORITY, PLANT_PRIORITY
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -36,9 +36,9 @@ def register(sub: argparse._SubParsersAction) -> None:
                    help="scenario (default: the project's default scenario)")
     p.add_argument("--mode", choices=("lockstep", "realtime"), default="lockstep",
                    help="plant mode (default lockstep: deterministic, as fast as the graph allows; "
-                        f"realtime: 1 kHz of wall time, every process under SCHED_FIFO where permitted, the "
-                        f"plant at {PLANT_PRIORITY}, the recorder at {RECORDER_PRIORITY}, the controllers at "
-                        f"{CONTROLLER_PRIORITY}; the controllers take states best effort)")
+                        f"realtime: 1 kHz of wall time, the plant under SCHED_FIFO {PLANT_PRIORITY} where "
+                        f"permitted and, unless recording, the controllers under SCHED_FIFO {CONTROLLER_PRIORITY}; "
+                        "the controllers take states best effort)")
     p.add_argument("--duration", type=float, help="override the scenario duration (s of sim time)")
     p.add_argument("--decimation", type=int, default=1, help="plant publishes /grid/state every N steps (default 1)")
     p.add_argument("--record", metavar="BAG", help="record the run into this rosbag2 directory (MCAP)")
@@ -99,15 +99,15 @@ def graph_commands(sc, mode: str, duration: float, decimation: int, trajectory_o
     has_estimator = any(c.type == "parameter_estimator" for c in sc.controllers)
     out: list[tuple[str, str, list[str]]] = []
     if record:
-        rt = ["--rt-priority", str(RECORDER_PRIORITY)] if mode == "realtime" else []
-        out.append(("recorder", "recorder", rt))  # the caller adds --output
+        out.append(("recorder", "recorder", []))  # the caller adds --output
     for c in sc.controllers:
         args = ["--scenario", sc.source_file, "--controller", c.name]
         if has_estimator and c.type != "parameter_estimator":
             args.append("--wait-estimate")
         if mode == "realtime":
-            args += ["--state-reliability", "best_effort",  # the freshest state, no acknowledgements
-                     "--rt-priority", str(CONTROLLER_PRIORITY)]  # every thread under SCHED_FIFO, below the plant
+            args += ["--state-reliability", "best_effort"]  # the freshest state, no acknowledgements
+            if not record:  # a recorder beside real-time controllers starves or starves them (docs/graph.md)
+                args += ["--rt-priority", str(CONTROLLER_PRIORITY)]  # every thread under SCHED_FIFO, below the plant
         out.append((c.name, c.type, args))
     plant = ["--scenario", sc.source_file, "--mode", mode, "--duration", str(duration),
              "--decimation", str(decimation), "--min-subscribers", str(len(out))]
@@ -148,7 +148,7 @@ def run(args: argparse.Namespace) -> int:
     cmds.sort(key=lambda c: {"recorder": 0, "plant": 1}.get(c[0], 2))
     for pname, exe, pargs in cmds:
         if exe == "recorder":
-            pargs = [*pargs, "--output", args.record]
+            pargs = ["--output", args.record]
         procs[pname] = _start(ros2_run(exe) + pargs, logdir / f"{pname}.log")
         if pname == "plant" and args.record:
             _wait_for_text(logdir / "recorder.log", RECORDER_SEES_PLANT, 60.0)

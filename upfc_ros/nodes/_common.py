@@ -10,11 +10,10 @@ import traceback
 from typing import Callable, Sequence
 
 
-# SCHED_FIFO priorities of a real-time graph's processes (every thread, see init_ros):
-# when the two cores are short, the plant's schedule goes first, then the record, then
-# the controllers (which act on the freshest state when they fall behind).
+# SCHED_FIFO priorities of a real-time graph's processes (every thread, see process_priority):
+# when the two cores are short, the plant's schedule goes first, then the controllers
+# (which act on the freshest state when they fall behind).
 PLANT_PRIORITY = 50
-RECORDER_PRIORITY = 20
 CONTROLLER_PRIORITY = 10
 
 
@@ -83,14 +82,8 @@ class StopSignals:
 STOP = StopSignals()
 
 
-def init_ros(ros_argv: Sequence[str], rt_priority: int = 0) -> str:
+def init_ros(ros_argv: Sequence[str]) -> None:
     """``rclpy.init`` with :data:`STOP` handling SIGINT/SIGTERM instead of rclpy.
-
-    With ``rt_priority > 0`` the calling thread first goes to SCHED_FIFO at that
-    priority, so that every thread the middleware starts from then on (the DDS receive
-    and event threads) inherits it: a real-time graph runs all its threads under the
-    real-time scheduler, the plant's above the controllers' (docs/graph.md, "How the
-    processes run"). Returns a warning text when that privilege is missing, else ``""``.
 
     The transports are the middleware's: with ``ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST``
     (what ``upfc-ros launch``, the tests and the benchmarks set) rmw_fastrtps configures
@@ -101,10 +94,8 @@ def init_ros(ros_argv: Sequence[str], rt_priority: int = 0) -> str:
     memory and the others keep their schedule (docs/graph.md)."""
     import rclpy
     from rclpy.signals import SignalHandlerOptions
-    warning = realtime_priority(rt_priority)
     STOP.install()
     rclpy.init(args=list(ros_argv), signal_handler_options=SignalHandlerOptions.NO)
-    return warning
 
 
 def running() -> bool:
@@ -113,9 +104,10 @@ def running() -> bool:
     return not STOP.requested and rclpy.ok()
 
 
-def spin_node(make_node: Callable, ros_argv: Sequence[str], rt_priority: int = 0) -> int:
-    """Init rclpy (its threads under SCHED_FIFO ``rt_priority``, see :func:`init_ros`),
-    build the node, spin until SIGINT/SIGTERM; return an exit status.
+def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
+    """Init rclpy, build the node, put the process under the node's ``rt_priority``
+    (:func:`process_priority`; 0 or none: normal scheduling), spin until SIGINT/SIGTERM;
+    return an exit status.
 
     A node with a ``drive(executor)`` method is handed the executor first and runs it
     from its own loop (the plant: its stepping loop and its callbacks then share
@@ -124,11 +116,12 @@ def spin_node(make_node: Callable, ros_argv: Sequence[str], rt_priority: int = 0
     from rclpy.executors import ExternalShutdownException
     from rclpy.experimental import EventsExecutor
 
-    warning = init_ros(ros_argv, rt_priority)
+    init_ros(ros_argv)
     node = None
     status = 0
     try:
         node = make_node()
+        warning = process_priority(getattr(node, "rt_priority", 0))
         if warning:
             node.get_logger().warning(warning)
         # Everything built so far (modules, the model, the node) lives as long as the
@@ -162,16 +155,23 @@ def spin_node(make_node: Callable, ros_argv: Sequence[str], rt_priority: int = 0
     return status
 
 
-def realtime_priority(priority: int) -> str:
-    """Run the calling thread under SCHED_FIFO at ``priority`` (0: leave it alone), so
-    that it wakes on time when every core is busy. Threads it starts afterwards inherit
-    the policy (glibc's default ``PTHREAD_INHERIT_SCHED``), which :func:`init_ros` uses.
-    Returns a warning text when the privilege is missing (the thread then keeps normal
-    scheduling), else ``""``."""
-    if priority <= 0:
-        return ""
-    try:
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
-    except (PermissionError, OSError, AttributeError) as exc:
-        return f"no SCHED_FIFO priority {priority} ({exc}); normal scheduling"
+def process_priority(priority: int) -> str:
+    """Run every thread of this process under SCHED_FIFO at ``priority``, or, for 0, under
+    normal scheduling.
+
+    Called once the node exists, so the middleware's threads (the DDS receive and event
+    threads, started by ``rclpy.init`` and the node) are there to be set; threads
+    started later inherit their creator's policy (glibc's default
+    ``PTHREAD_INHERIT_SCHED``). A real-time graph runs all its threads under the
+    real-time scheduler, the plant's above the controllers' (docs/graph.md, "How the
+    processes run"). Returns a warning text when the privilege
+    is missing (the threads keep normal scheduling), else ``""``."""
+    policy = os.SCHED_FIFO if priority > 0 else os.SCHED_OTHER
+    for tid in os.listdir("/proc/self/task"):
+        try:
+            os.sched_setscheduler(int(tid), policy, os.sched_param(max(priority, 0)))
+        except ProcessLookupError:
+            continue  # a thread that ended meanwhile
+        except OSError as exc:  # PermissionError: no CAP_SYS_NICE / RLIMIT_RTPRIO
+            return f"no SCHED_FIFO priority {priority} ({exc}); normal scheduling"
     return ""

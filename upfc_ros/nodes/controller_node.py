@@ -54,8 +54,7 @@ def build_parser(kind: str) -> argparse.ArgumentParser:
     p.add_argument("--rt-priority", type=int, default=0,
                    help="SCHED_FIFO priority of every thread of the process, the DDS threads included "
                         "(default 0: normal scheduling; `upfc-ros launch --mode realtime` sets "
-                        f"{CONTROLLER_PRIORITY}, below the plant's {PLANT_PRIORITY}; an option, not a parameter: the threads "
-                        "start before parameters are read)")
+                        f"{CONTROLLER_PRIORITY}, below the plant's {PLANT_PRIORITY})")
     p.add_argument("--wait-estimate", action="store_true",
                    help="wait for the estimate answering the previous step (lockstep exactness)")
     return p
@@ -133,6 +132,7 @@ def make_node(kind: str, o: argparse.Namespace):
                 raise ValueError(f"parameter state_reliability must be reliable or best_effort, not {reliability!r}")
             latest = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST, reliability=policies[reliability])
             self.create_subscription(GridState, "/grid/state", self.on_state, latest)
+            self.rt_priority = int(self.declare_parameter("rt_priority", o.rt_priority).value)  # spin_node applies it
             self.create_subscription(ParameterEstimate, "/upfc/estimate", self.on_estimate, rel)
             self.create_subscription(RegulatorReference, "/upfc/reference", self.on_reference, rel)
             self.create_timer(0.05, self.on_watchdog)
@@ -229,7 +229,7 @@ def make_node(kind: str, o: argparse.Namespace):
 
 def _main(kind: str, argv=None) -> int:
     options, ros_argv = parse_node_args(build_parser(kind), argv)
-    return spin_node(lambda: make_node(kind, options), ros_argv, options.rt_priority)
+    return spin_node(lambda: make_node(kind, options), ros_argv)
 
 
 def ac_dc_regulator(argv=None) -> int:

@@ -37,9 +37,9 @@ One thread does everything: the stepping loop runs the executor itself while it 
 (:meth:`Plant.drive`), for the next slot in real time or for the answers in lockstep, so
 commands are taken in and the next step starts with no hand-over between threads and
 no lock; measured against a stepping thread beside the executor's thread, it halved the
-overruns. In real time the process runs under SCHED_FIFO where the privilege exists
-(``--rt-priority``, set before ``rclpy.init`` so that the DDS threads inherit it; the
-controllers run below it, docs/graph.md, "How the processes run").
+overruns. In real time every thread of the process, the DDS threads included, runs
+under SCHED_FIFO where the privilege exists (``rt_priority``; the controllers run below
+it, docs/graph.md, "How the processes run").
 """
 
 from __future__ import annotations
@@ -96,9 +96,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--max-lag", type=float, default=0.1,
                    help="realtime: re-anchor the schedule when this many s behind (default 0.1)")
     p.add_argument("--rt-priority", type=int, default=PLANT_PRIORITY,
-                   help="with --mode realtime: SCHED_FIFO priority of every thread of the process, the DDS "
-                        f"threads included, 0 = normal scheduling (default {PLANT_PRIORITY}; an option, not a "
-                        "parameter: the threads start before parameters are read)")
+                   help="realtime: SCHED_FIFO priority of every thread of the process, the DDS threads "
+                        f"included, 0 = normal scheduling (default {PLANT_PRIORITY}; lockstep: normal scheduling)")
     p.add_argument("--trajectory-out", default="", help="write the published snapshots to this .npz at the end")
     p.add_argument("--no-clock", action="store_true", help="do not publish /clock")
     return p
@@ -141,6 +140,8 @@ def make_node(o: argparse.Namespace):
             self.max_lag = float(par("max_lag", o.max_lag))
             self.traj_out = str(par("trajectory_out", o.trajectory_out))
             self.publish_clock = not bool(par("no_clock", o.no_clock))
+            # the process's scheduling (spin_node applies it): real time only
+            self.rt_priority = int(par("rt_priority", o.rt_priority)) if self.mode == "realtime" else 0
             if self.decimation < 1:
                 raise ValueError("parameter decimation must be >= 1")
             if scenario:
@@ -461,8 +462,7 @@ def make_node(o: argparse.Namespace):
 
 def main(argv=None) -> int:
     options, ros_argv = parse_node_args(build_parser(), argv)
-    priority = options.rt_priority if options.mode == "realtime" else 0
-    return spin_node(lambda: make_node(options), ros_argv, priority)
+    return spin_node(lambda: make_node(options), ros_argv)
 
 
 if __name__ == "__main__":

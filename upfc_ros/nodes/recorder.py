@@ -30,7 +30,7 @@ import sys
 import time
 from pathlib import Path
 
-from upfc_ros.nodes._common import RECORDER_PRIORITY, STOP, guarded, init_ros, parse_node_args, running
+from upfc_ros.nodes._common import STOP, guarded, init_ros, parse_node_args, running
 
 GRAPH_TOPICS = {
     "/clock": "rosgraph_msgs/msg/Clock",
@@ -73,11 +73,6 @@ def build_parser() -> argparse.ArgumentParser:
                    help="refuse to start with less free disk space than this (MB, default 64)")
     p.add_argument("--depth", type=int, default=1000,
                    help="subscription history depth (default 1000; reliable, keep last)")
-    p.add_argument("--rt-priority", type=int, default=0,
-                   help="SCHED_FIFO priority of every thread of the process, the DDS threads included "
-                        "(default 0: normal scheduling; `upfc-ros launch --mode realtime --record` sets "
-                        f"{RECORDER_PRIORITY}: below the plant, above the controllers, so that a real-time "
-                        "graph short of CPU does not starve the record)")
     return p
 
 
@@ -271,9 +266,7 @@ def main(argv=None) -> int:
     import rclpy
     from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 
-    warning = init_ros(ros_argv, options.rt_priority)  # a stop signal ends the loop between writes, never inside one
-    if warning:
-        print(f"recorder: {warning}", file=sys.stderr, flush=True)
+    init_ros(ros_argv)  # a stop signal ends the loop between writes, never inside one
     node = None
     status = 0
     try:
