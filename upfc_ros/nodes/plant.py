@@ -140,8 +140,10 @@ def make_node(o: argparse.Namespace):
             self.max_lag = float(par("max_lag", o.max_lag))
             self.traj_out = str(par("trajectory_out", o.trajectory_out))
             self.publish_clock = not bool(par("no_clock", o.no_clock))
-            # the process's scheduling (spin_node applies it): real time only
-            self.rt_priority = int(par("rt_priority", o.rt_priority)) if self.mode == "realtime" else 0
+            # the process's scheduling (spin_node applies it): real time only; declared in
+            # either mode, so that the node's parameters do not depend on its mode
+            priority = int(par("rt_priority", o.rt_priority))
+            self.rt_priority = priority if self.mode == "realtime" else 0
             if self.decimation < 1:
                 raise ValueError("parameter decimation must be >= 1")
             if scenario:
