@@ -7,11 +7,16 @@ Runs real processes (``ros2 run upfc_ros ...``) on a private ROS domain:
    1 ms) for ``--lockstep-seconds`` of sim time, and as the baseline in the same run the
    plant alone in lockstep (publishing every step, nobody to wait for); prints the
    steps per second from the plant's closing line, repeated ``--repeats`` times, medians;
+   and the same graph composed in one process (``plant --compose``: the controllers as
+   nodes of the plant's process, one executor, one thread);
 2. real time, the same plant and controllers at 1 kHz for ``--realtime-seconds`` of sim
    time; prints the real-time factor, the overruns (share of steps) and the command
    latency p50/p99 over the whole run (publication of a state to the plant taking in the
    command answering it) from the plant's closing line;
-3. the baseline of that real-time figure, in the same command: how late this machine
+3. the baselines of that real-time figure, in the same command: the plant alone in real
+   time (no subscriber, nothing to wait for) for ``--alone-seconds``, whose overruns are
+   what this machine's wake-ups cost a 1 ms loop doing nothing but its own step; and how
+   late this machine
    wakes a thread that sleeps to the same absolute 1 ms schedule as the plant (under
    SCHED_FIFO where permitted, as the plant). A command's round trip crosses four such
    wake-ups (the DDS receive thread and the executor, in the controller and back in the
@@ -57,16 +62,16 @@ def stop(procs: list[subprocess.Popen]) -> None:
             os.killpg(p.pid, signal.SIGKILL)
 
 
-def run_graph(tmp: Path, mode: str, seconds: float, controllers: bool) -> dict[str, float]:
-    """Run ``two_machine_leadlag``'s plant (and its regulator and lead-lag) for
-    ``seconds`` of sim time in ``mode``, started as ``upfc-ros launch`` starts them
-    (:func:`~upfc_ros.commands.launch.graph_commands`); return the figures of the
-    plant's closing line."""
+def run_graph(tmp: Path, mode: str, seconds: float, controllers: bool, compose: bool = False) -> dict[str, float]:
+    """Run ``two_machine_leadlag``'s plant (and its regulator and lead-lag, composed in the
+    plant's process with ``compose``) for ``seconds`` of sim time in ``mode``, started as
+    ``upfc-ros launch`` starts them (:func:`~upfc_ros.commands.launch.graph_commands`);
+    return the figures of the plant's closing line."""
     sc = load_scenario(SCENARIO)
     if not controllers:
         sc = dataclasses.replace(sc, controllers=())
     procs = {name: start([exe, *args], tmp / f"{mode}_{name}.log")
-             for name, exe, args in graph_commands(sc, mode, seconds, decimation=1)}
+             for name, exe, args in graph_commands(sc, mode, seconds, decimation=1, compose=compose)}
     plant = procs.pop("plant")
     plant.wait(600)
     stop(list(procs.values()))
@@ -101,6 +106,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--lockstep-seconds", type=float, default=5.0, help="sim s per lockstep run (default 5)")
     ap.add_argument("--realtime-seconds", type=float, default=60.0, help="s of the real-time run (default 60)")
+    ap.add_argument("--alone-seconds", type=float, default=20.0,
+                    help="s of the real-time run of the plant alone after the graph's (default 20, 0: skip)")
     ap.add_argument("--wake-seconds", type=float, default=20.0,
                     help="s of the wake-up lateness baseline after the real-time run (default 20, 0: skip)")
     ap.add_argument("--repeats", type=int, default=3, help="lockstep repeats, median reported (default 3)")
@@ -110,16 +117,24 @@ def main() -> None:
     tmp = Path(tempfile.mkdtemp(prefix="bench-graph-"))
     alone = [int(run_graph(tmp, "lockstep", args.lockstep_seconds, False)["steps_per_s"]) for _ in range(args.repeats)]
     graph = [int(run_graph(tmp, "lockstep", args.lockstep_seconds, True)["steps_per_s"]) for _ in range(args.repeats)]
-    a, g = statistics.median(alone), statistics.median(graph)
+    composed = [int(run_graph(tmp, "lockstep", args.lockstep_seconds, True, compose=True)["steps_per_s"])
+                for _ in range(args.repeats)]
+    a, g, c = statistics.median(alone), statistics.median(graph), statistics.median(composed)
     print(f"lockstep, plant alone (baseline):       {a:7.0f} steps/s ({a / 1000:.2f}x real time)  runs {alone}")
     print(f"lockstep, plant + regulator + lead-lag: {g:7.0f} steps/s ({g / 1000:.2f}x real time)  runs {graph}")
-    print(f"ratio graph/baseline: {g / a:.3f}")
+    print(f"  the same, composed in one process:    {c:7.0f} steps/s ({c / 1000:.2f}x real time)  runs {composed}")
+    print(f"ratio to the baseline: {g / a:.3f} (processes), {c / a:.3f} (composed)")
     if args.realtime_seconds > 0:
         f = run_graph(tmp, "realtime", args.realtime_seconds, True)
         steps, overruns = int(f["steps"]), int(f["overruns"])
         print(f"real time {args.realtime_seconds:g} s at 1 kHz, plant + regulator + lead-lag: "
               f"{steps} steps, {overruns} overruns ({100 * overruns / steps:.2f} %), RTF {f['rtf']:.3f}, "
               f"command latency p50 {f['p50_ms']:.2f} ms, p99 {f['p99_ms']:.2f} ms")
+    if args.alone_seconds > 0:
+        f = run_graph(tmp, "realtime", args.alone_seconds, False)
+        steps, overruns = int(f["steps"]), int(f["overruns"])
+        print(f"baseline, the plant alone in real time for {args.alone_seconds:g} s: {steps} steps, "
+              f"{overruns} overruns ({100 * overruns / steps:.2f} %), RTF {f['rtf']:.3f}")
     if args.wake_seconds > 0:
         late = wake_lateness(args.wake_seconds) * 1e3
         p50, p99, p999 = np.percentile(late, [50, 99, 99.9])

@@ -92,16 +92,23 @@ def in_process(scenario: str, duration: float):
     return run_scenario(sc).trajectory
 
 
-def test_lockstep_run_reproduces_the_in_process_run(ros_procs, ros_node, tmp_path):
-    """The default scenario through ROS equals the in-process run at every published step."""
+@pytest.mark.parametrize("composed", [False, True], ids=["processes", "composed"])
+def test_lockstep_run_reproduces_the_in_process_run(ros_procs, ros_node, tmp_path, composed):
+    """The default scenario through ROS equals the in-process run at every published step,
+    with a process per controller and with the controllers composed in the plant's process."""
     duration = 1.2  # fault at 0.5 s, clearing and damper activation at 0.65 s
     lis = Listener(ros_node)
-    start_controllers(ros_procs, "two_machine_hybrid", HYBRID)
+    if not composed:
+        start_controllers(ros_procs, "two_machine_hybrid", HYBRID)
     npz = tmp_path / "ros.npz"
     plant = ros_procs.start("plant", "--scenario", "two_machine_hybrid", "--mode", "lockstep",
                             "--duration", str(duration), "--expect", ",".join(HYBRID),
-                            "--min-subscribers", "4", "--trajectory-out", str(npz))
+                            "--min-subscribers", "4", "--trajectory-out", str(npz),
+                            *(["--compose"] if composed else []))
     wait_exit(ros_node, plant, 120, "the lockstep plant to finish")
+    log = ros_procs.log(plant)
+    assert ("composed: ['regulator', 'estimator', 'damper'] run in this process" in log) == composed
+    assert re.search(r"over 3600 commands", log)  # every controller answered every step (3 x 1200)
     ros_node.spin_until(lambda: lis.last_step >= 1200, 10, "the last state")
     ip = in_process("two_machine_hybrid", duration)
     assert sorted(lis.states) == list(range(1201)) == ip.step.tolist()
@@ -362,3 +369,19 @@ def test_realtime_run_publishes_consistent_diagnostics(ros_procs, ros_node):
     assert abs(final["commands"] - final["steps"] / 10) < 30
     assert final["p50_ms"] <= final["p99_ms"] < 500
     print(f"realtime 20 s: median RTF {np.median(rtf):.3f}, overruns {final['overruns']:.0f} of {final['steps']:.0f} steps")
+
+
+@pytest.mark.parametrize("exe, args, message", [
+    ("plant", ["--ros-args", "-p", "rt_priority:=200"],
+     "plant: rt_priority must be 0 (normal scheduling) or a SCHED_FIFO priority 1-99, not 200"),
+    ("plant", ["--compose"],
+     "plant: parameter compose needs a scenario (--scenario NAME): the composed controllers are its entries"),
+    ("plant", ["--ros-args", "-p", "mode:=fast"], "plant: parameter mode must be realtime or lockstep, not 'fast'"),
+    ("lead_lag_damper", ["--ros-args", "-p", "state_reliability:=sometimes"],
+     "lead_lag_damper: parameter state_reliability must be reliable or best_effort, not 'sometimes'"),
+])
+def test_a_bad_parameter_value_stops_the_node_with_one_line_that_names_it(ros_procs, exe, args, message):
+    proc = ros_procs.start(exe, *args)
+    assert proc.wait(60) == 2
+    log = ros_procs.log(proc)
+    assert message in log and "Traceback" not in log

@@ -31,3 +31,15 @@ def test_a_recorded_realtime_run_keeps_the_controllers_and_the_recorder_at_norma
     for _, exe, args in cmds:
         if exe not in ("recorder", "plant"):
             assert "--rt-priority" not in args and args[args.index("--state-reliability") + 1] == "best_effort"
+
+
+def test_a_composed_graph_is_one_plant_process_that_waits_for_its_controllers():
+    sc = load_scenario("two_machine_leadlag")
+    cmds = graph_commands(sc, "lockstep", 1.0, 1, compose=True)
+    assert [exe for _, exe, _ in cmds] == ["plant"]
+    args = cmds[0][2]
+    assert "--compose" in args and args[args.index("--expect") + 1] == "regulator,damper"
+    assert args[args.index("--min-subscribers") + 1] == "2"  # the composed nodes subscribe too
+    recorded = graph_commands(sc, "lockstep", 1.0, 1, record=True, compose=True)
+    assert [exe for _, exe, _ in recorded] == ["recorder", "plant"]
+    assert recorded[1][2][recorded[1][2].index("--min-subscribers") + 1] == "3"

@@ -24,6 +24,7 @@ import time
 from pathlib import Path
 
 from ..nodes._common import CONTROLLER_PRIORITY, PLANT_PRIORITY
+from ..nodes.controller_node import scenario_args
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -41,6 +42,10 @@ def register(sub: argparse._SubParsersAction) -> None:
                         "the controllers take states best effort)")
     p.add_argument("--duration", type=float, help="override the scenario duration (s of sim time)")
     p.add_argument("--decimation", type=int, default=1, help="plant publishes /grid/state every N steps (default 1)")
+    p.add_argument("--compose", action="store_true",
+                   help="run the controllers as nodes of the plant's process (plant --compose): one "
+                        "executor, one thread, no hand-over between processes; lockstep about twice as "
+                        "fast, but a controller can no longer be killed or swapped on its own")
     p.add_argument("--record", metavar="BAG", help="record the run into this rosbag2 directory (MCAP)")
     p.add_argument("--out", default="out", help="directory for the plant's trajectory .npz (default out)")
     p.add_argument("--plot", metavar="PNG", help="draw the run into this PNG")
@@ -91,28 +96,25 @@ def stop(procs: list[subprocess.Popen], timeout: float = 10.0) -> None:
 
 
 def graph_commands(sc, mode: str, duration: float, decimation: int, trajectory_out: str = "",
-                   record: bool = False) -> list[tuple[str, str, list[str]]]:
+                   record: bool = False, compose: bool = False) -> list[tuple[str, str, list[str]]]:
     """``(name, executable, args)`` of each process of the scenario's graph, in start order:
     the recorder (if ``record``), the controllers, then the plant, whose step 0 waits for
-    every controller's answer and for every process to subscribe to ``/grid/state``. The
-    one place that knows how a scenario becomes processes (``launch``, the bag tools)."""
-    has_estimator = any(c.type == "parameter_estimator" for c in sc.controllers)
+    every controller's answer and for every process to subscribe to ``/grid/state``. With
+    ``compose`` the controllers are nodes of the plant's process (``plant --compose``),
+    not processes of their own. The one place that knows how a scenario becomes
+    processes (``launch``, the bag tools, the benchmarks)."""
     out: list[tuple[str, str, list[str]]] = []
     if record:
         out.append(("recorder", "recorder", []))  # the caller adds --output
-    for c in sc.controllers:
-        args = ["--scenario", sc.source_file, "--controller", c.name]
-        if has_estimator and c.type != "parameter_estimator":
-            args.append("--wait-estimate")
-        if mode == "realtime":
-            args += ["--state-reliability", "best_effort"]  # the freshest state, no acknowledgements
-            if not record:  # a recorder beside real-time controllers starves or starves them (docs/graph.md)
-                args += ["--rt-priority", str(CONTROLLER_PRIORITY)]  # every thread under SCHED_FIFO, below the plant
-        out.append((c.name, c.type, args))
+    if not compose:
+        out += [(c.name, c.type, scenario_args(sc, c, mode, record)) for c in sc.controllers]
+    subscribers = len(out) + (len(sc.controllers) if compose else 0)
     plant = ["--scenario", sc.source_file, "--mode", mode, "--duration", str(duration),
-             "--decimation", str(decimation), "--min-subscribers", str(len(out))]
+             "--decimation", str(decimation), "--min-subscribers", str(subscribers)]
     if sc.controllers:
         plant += ["--expect", ",".join(c.name for c in sc.controllers)]
+    if compose:
+        plant.append("--compose")
     if trajectory_out:
         plant += ["--trajectory-out", trajectory_out]
     out.append(("plant", "plant", plant))
@@ -139,10 +141,11 @@ def run(args: argparse.Namespace) -> int:
     traj_path.unlink(missing_ok=True)
     duration = args.duration or sc.duration
     print(f"upfc-ros launch: {sc.name} ({sc.case.name}), {duration:g} s of sim time, mode {args.mode}, "
-          f"{len(sc.controllers)} controller(s); logs in {logdir}", flush=True)
+          f"{len(sc.controllers)} controller(s){' composed in the plant' if args.compose else ''}; logs in {logdir}", flush=True)
     procs: dict[str, subprocess.Popen] = {}
     t0 = time.monotonic()
-    cmds = graph_commands(sc, args.mode, duration, args.decimation, str(traj_path), record=bool(args.record))
+    cmds = graph_commands(sc, args.mode, duration, args.decimation, str(traj_path), record=bool(args.record),
+                          compose=args.compose)
     # recorder, plant, then the controllers: once the recorder has seen the plant, it
     # also subscribes to the controllers' topics before their first command
     cmds.sort(key=lambda c: {"recorder": 0, "plant": 1}.get(c[0], 2))

@@ -105,22 +105,30 @@ def running() -> bool:
 
 
 def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
-    """Init rclpy, build the node, put the process under the node's ``rt_priority``
+    """Init rclpy, build the node (or the list of nodes ``make_node`` returns: a composed
+    process), put the process under the first node's ``rt_priority``
     (:func:`process_priority`; 0 or none: normal scheduling), spin until SIGINT/SIGTERM;
     return an exit status.
 
-    A node with a ``drive(executor)`` method is handed the executor first and runs it
-    from its own loop (the plant: its stepping loop and its callbacks then share
-    one thread, with no hand-over between threads on the 1 ms path)."""
+    All nodes share one executor. A first node with a ``drive(executor)`` method is
+    handed the executor and runs it from its own loop (the plant: its stepping loop
+    and every callback of the process then share one thread, with no hand-over between
+    threads on the 1 ms path)."""
     import rclpy
     from rclpy.executors import ExternalShutdownException
     from rclpy.experimental import EventsExecutor
 
     init_ros(ros_argv)
-    node = None
+    nodes: list = []
     status = 0
     try:
-        node = make_node()
+        try:
+            made = make_node()
+        except ParameterError as exc:  # a bad value, not a bug: the message says it all
+            print(f"{os.path.basename(ros_argv[0]) if ros_argv else 'node'}: {exc}", file=sys.stderr)
+            return 2
+        nodes = list(made) if isinstance(made, (list, tuple)) else [made]
+        node = nodes[0]
         warning = process_priority(getattr(node, "rt_priority", 0))
         if warning:
             node.get_logger().warning(warning)
@@ -133,7 +141,8 @@ def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
         # hangs if a callback raises: every callback of our nodes is @guarded. Spin in
         # short slices and look for a stop signal in between.
         executor = EventsExecutor()
-        executor.add_node(node)
+        for n in nodes:
+            executor.add_node(n)
         drive = getattr(node, "drive", None)
         if drive is not None:
             drive(executor)  # the node runs the executor from its own loop (the plant)
@@ -146,13 +155,37 @@ def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
             traceback.print_exc()
             status = 1
     finally:
-        if node is not None:
+        for n in nodes:
             try:
-                node.destroy_node()
+                n.destroy_node()
             except Exception:  # noqa: BLE001
                 pass
         rclpy.try_shutdown()
     return status
+
+
+class ParameterError(ValueError):
+    """A node's option or ROS parameter has a value it cannot run with; the message names
+    the parameter, the value and what it may be. :func:`spin_node` prints it in one
+    line and exits with status 2."""
+
+
+class PriorityError(ParameterError, argparse.ArgumentTypeError):
+    """A real-time priority out of range (argparse prints its message for an option)."""
+
+
+def rt_priority(value) -> int:
+    """A real-time priority option or parameter: 0 (normal scheduling) or a SCHED_FIFO
+    priority 1-99 (Linux's range); anything else raises :class:`PriorityError` naming
+    the range."""
+    try:
+        priority = int(value)
+    except (TypeError, ValueError):
+        priority = None
+    if priority is None or not 0 <= priority <= 99:
+        raise PriorityError(f"rt_priority must be 0 (normal scheduling) or a SCHED_FIFO priority 1-99, "
+                            f"not {value!r}")
+    return priority
 
 
 def process_priority(priority: int) -> str:

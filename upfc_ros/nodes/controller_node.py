@@ -23,7 +23,8 @@ import math
 import sys
 import time
 
-from upfc_ros.nodes._common import CONTROLLER_PRIORITY, PLANT_PRIORITY, guarded, parse_node_args, spin_node
+from upfc_ros.nodes._common import (CONTROLLER_PRIORITY, PLANT_PRIORITY, ParameterError, guarded, parse_node_args,
+                                    rt_priority, spin_node)
 
 TYPES = ("ac_dc_regulator", "lead_lag_damper", "backstepping_damper", "parameter_estimator")
 SLOW_UPDATE = 0.05  # s: an update slower than this is logged (it stalls a lockstep graph)
@@ -51,13 +52,29 @@ def build_parser(kind: str) -> argparse.ArgumentParser:
                    help="QoS reliability of the /grid/state subscription (default reliable, which lockstep "
                         "needs; `upfc-ros launch --mode realtime` sets best_effort: a state is superseded "
                         "1 ms later, so retransmitting it is useless and its acknowledgements cost wake-ups)")
-    p.add_argument("--rt-priority", type=int, default=0,
+    p.add_argument("--rt-priority", type=rt_priority, default=0,
                    help="SCHED_FIFO priority of every thread of the process, the DDS threads included "
                         "(default 0: normal scheduling; `upfc-ros launch --mode realtime` sets "
                         f"{CONTROLLER_PRIORITY}, below the plant's {PLANT_PRIORITY})")
     p.add_argument("--wait-estimate", action="store_true",
                    help="wait for the estimate answering the previous step (lockstep exactness)")
     return p
+
+
+def scenario_args(sc, entry, mode: str, record: bool = False) -> list[str]:
+    """The options of the node running scenario ``sc``'s controller ``entry`` in a graph of
+    plant ``mode`` (``upfc-ros launch``'s processes and the plant's composed nodes):
+    it waits for the estimate when the scenario has an estimator (lockstep exactness); in
+    real time it takes states best effort and, unless a recorder runs beside it, runs
+    under SCHED_FIFO below the plant (docs/graph.md, "How the processes run")."""
+    args = ["--scenario", sc.source_file, "--controller", entry.name]
+    if entry.type != "parameter_estimator" and any(c.type == "parameter_estimator" for c in sc.controllers):
+        args.append("--wait-estimate")
+    if mode == "realtime":
+        args += ["--state-reliability", "best_effort"]  # the freshest state, no acknowledgements
+        if not record:  # a recorder beside real-time controllers starves or starves them
+            args += ["--rt-priority", str(CONTROLLER_PRIORITY)]
+    return args
 
 
 def _spec(kind: str, o: argparse.Namespace):
@@ -129,10 +146,10 @@ def make_node(kind: str, o: argparse.Namespace):
             policies = {"reliable": ReliabilityPolicy.RELIABLE, "best_effort": ReliabilityPolicy.BEST_EFFORT}
             reliability = str(self.declare_parameter("state_reliability", o.state_reliability).value)
             if reliability not in policies:
-                raise ValueError(f"parameter state_reliability must be reliable or best_effort, not {reliability!r}")
+                raise ParameterError(f"parameter state_reliability must be reliable or best_effort, not {reliability!r}")
             latest = QoSProfile(depth=1, history=HistoryPolicy.KEEP_LAST, reliability=policies[reliability])
             self.create_subscription(GridState, "/grid/state", self.on_state, latest)
-            self.rt_priority = int(self.declare_parameter("rt_priority", o.rt_priority).value)  # spin_node applies it
+            self.rt_priority = rt_priority(self.declare_parameter("rt_priority", o.rt_priority).value)  # spin_node applies it
             self.create_subscription(ParameterEstimate, "/upfc/estimate", self.on_estimate, rel)
             self.create_subscription(RegulatorReference, "/upfc/reference", self.on_reference, rel)
             self.create_timer(0.05, self.on_watchdog)

@@ -40,6 +40,10 @@ no lock; measured against a stepping thread beside the executor's thread, it hal
 overruns. In real time every thread of the process, the DDS threads included, runs
 under SCHED_FIFO where the privilege exists (``rt_priority``; the controllers run below
 it, docs/graph.md, "How the processes run").
+
+With ``compose`` (:func:`make_nodes`) the scenario's controllers are nodes of this
+process, served by the same executor and thread: no hand-over between processes, which
+doubles the lockstep speed; real time keeps a process per node (docs/graph.md).
 """
 
 from __future__ import annotations
@@ -50,7 +54,8 @@ import re
 import sys
 import time
 
-from upfc_ros.nodes._common import PLANT_PRIORITY, STOP, guarded, parse_node_args, running, spin_node
+from upfc_ros.nodes._common import (PLANT_PRIORITY, STOP, ParameterError, guarded, parse_node_args, rt_priority, running,
+                                    spin_node)
 
 NODE_NAME = "plant"
 POLL_STEPS = 10  # lockstep: serve callbacks at least every this many steps
@@ -95,11 +100,17 @@ def build_parser() -> argparse.ArgumentParser:
                    help="reject commands answering a step older than this (default 1000)")
     p.add_argument("--max-lag", type=float, default=0.1,
                    help="realtime: re-anchor the schedule when this many s behind (default 0.1)")
-    p.add_argument("--rt-priority", type=int, default=PLANT_PRIORITY,
+    p.add_argument("--rt-priority", type=rt_priority, default=PLANT_PRIORITY,
                    help="realtime: SCHED_FIFO priority of every thread of the process, the DDS threads "
                         f"included, 0 = normal scheduling (default {PLANT_PRIORITY}; lockstep: normal scheduling)")
     p.add_argument("--trajectory-out", default="", help="write the published snapshots to this .npz at the end")
     p.add_argument("--no-clock", action="store_true", help="do not publish /clock")
+    p.add_argument("--compose", action="store_true",
+                   help="run the scenario's controllers as nodes of this process (needs --scenario), as "
+                        "a component container does: one executor and one thread, messages delivered "
+                        "within the process, no hand-over between processes (lockstep about twice as "
+                        "fast, docs/graph.md); a controller that crashes the process takes the plant "
+                        "with it, and it cannot be killed or swapped on its own")
     return p
 
 
@@ -127,7 +138,7 @@ def make_node(o: argparse.Namespace):
             par = lambda name, default: self.declare_parameter(name, default).value  # noqa: E731
             self.mode = str(par("mode", o.mode))
             if self.mode not in ("realtime", "lockstep"):
-                raise ValueError(f"parameter mode must be realtime or lockstep, not {self.mode!r}")
+                raise ParameterError(f"parameter mode must be realtime or lockstep, not {self.mode!r}")
             scenario = str(par("scenario", o.scenario))
             case_name = str(par("case", o.case))
             self.decimation = int(par("decimation", o.decimation))
@@ -140,14 +151,19 @@ def make_node(o: argparse.Namespace):
             self.max_lag = float(par("max_lag", o.max_lag))
             self.traj_out = str(par("trajectory_out", o.trajectory_out))
             self.publish_clock = not bool(par("no_clock", o.no_clock))
+            self.compose = bool(par("compose", o.compose))
             # the process's scheduling (spin_node applies it): real time only; declared in
             # either mode, so that the node's parameters do not depend on its mode
-            priority = int(par("rt_priority", o.rt_priority))
+            priority = rt_priority(par("rt_priority", o.rt_priority))
             self.rt_priority = priority if self.mode == "realtime" else 0
             if self.decimation < 1:
-                raise ValueError("parameter decimation must be >= 1")
+                raise ParameterError("parameter decimation must be >= 1")
+            if self.compose and not scenario:
+                raise ParameterError("parameter compose needs a scenario (--scenario NAME): the composed "
+                                 "controllers are its entries")
+            self.scenario = None
             if scenario:
-                sc = load_scenario(scenario)
+                sc = self.scenario = load_scenario(scenario)
                 self.sim = Simulator(sc.case, events=sc.events)
                 self.label = f"scenario {sc.name}"
             else:
@@ -462,9 +478,28 @@ def make_node(o: argparse.Namespace):
     return Plant()
 
 
+def make_nodes(o: argparse.Namespace) -> list:
+    """The plant and, with ``compose``, its scenario's controllers as nodes of this
+    process (the same :mod:`~upfc_ros.nodes.controller_node` nodes, built with the
+    options ``upfc-ros launch`` gives their processes); the plant waits for them at
+    step 0."""
+    from upfc_ros.nodes import controller_node
+
+    plant = make_node(o)
+    nodes = [plant]
+    if plant.compose:
+        for entry in plant.scenario.controllers:
+            args = controller_node.scenario_args(plant.scenario, entry, plant.mode)
+            options = controller_node.build_parser(entry.type).parse_args(args)
+            nodes.append(controller_node.make_node(entry.type, options))
+            plant.expect.add(entry.name)
+        plant.get_logger().info(f"composed: {[n.get_name() for n in nodes[1:]]} run in this process")
+    return nodes
+
+
 def main(argv=None) -> int:
     options, ros_argv = parse_node_args(build_parser(), argv)
-    return spin_node(lambda: make_node(options), ros_argv)
+    return spin_node(lambda: make_nodes(options), ros_argv)
 
 
 if __name__ == "__main__":
