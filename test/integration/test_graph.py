@@ -385,3 +385,67 @@ def test_a_bad_parameter_value_stops_the_node_with_one_line_that_names_it(ros_pr
     assert proc.wait(60) == 2
     log = ros_procs.log(proc)
     assert message in log and "Traceback" not in log
+
+
+class StateSource:
+    """Publishes the default scenario's state 0 (and estimates) to a controller under test,
+    and collects its commands."""
+
+    def __init__(self, ros_node):
+        from rclpy.qos import QoSProfile, ReliabilityPolicy
+        from upfc_ros_msgs.msg import GridState, ParameterEstimate, UpfcCommand
+
+        from upfc_ros.grid import Simulator
+        from upfc_ros.nodes import convert
+        from upfc_ros.scenario import load_scenario
+        qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
+        snap = Simulator(load_scenario("two_machine_hybrid").case).snapshot()
+        self.state = convert.StateMessage(snap).fill(snap)
+        self.commands: list[tuple[float, object]] = []
+        self.state_pub = ros_node.node.create_publisher(GridState, "/grid/state", qos)
+        self.est_pub = ros_node.node.create_publisher(ParameterEstimate, "/upfc/estimate", qos)
+        ros_node.node.create_subscription(UpfcCommand, "/upfc/command",
+                                          lambda m: self.commands.append((time.monotonic(), m)), qos)
+        self._PE = ParameterEstimate
+
+    def estimate(self, step: int):
+        self.est_pub.publish(self._PE(answers_step=step, machine="G1", psi2_hat=0.0, source="estimator"))
+
+
+def _waiting_damper(ros_procs, ros_node):
+    src = StateSource(ros_node)
+    proc = ros_procs.start("backstepping_damper", "--scenario", "two_machine_hybrid", "--controller", "damper",
+                           "--wait-estimate")
+    ros_node.wait_matched(src.state_pub, 30, procs=lambda: ros_procs.check_alive(proc))
+    ros_node.wait_matched(src.est_pub, 30, procs=lambda: ros_procs.check_alive(proc))
+    ros_node.spin_for(0.5)  # the damper's command writer matches our reader too
+    return src, proc
+
+
+def test_a_waiting_damper_holds_its_first_state_until_it_hears_the_estimator(ros_procs, ros_node):
+    """Through DDS an estimate sent before the damper's reader matched is lost; the
+    damper's first state waits for the estimator (a damper that ran on without it was
+    the cause of a bag recording off the in-process run by 3e-4 deg), and a re-published
+    state is answered again with the same command."""
+    src, proc = _waiting_damper(ros_procs, ros_node)
+    src.state_pub.publish(src.state)
+    ros_node.spin_for(0.3)
+    assert src.commands == [], "answered its first state before hearing the estimator"
+    heard = time.monotonic()
+    src.estimate(0)
+    ros_node.spin_until(lambda: src.commands, 5, "the answer once the estimator is heard")
+    assert src.commands[0][0] - heard < 0.3  # at once, not after the 0.5 s watchdog
+    assert src.commands[0][1].answers_step == 0 and src.commands[0][1].source == "damper"
+    src.state_pub.publish(src.state)  # the lockstep plant repeats state 0 until all answered
+    ros_node.spin_until(lambda: len(src.commands) >= 2, 5, "the answer to the repeated state")
+    assert src.commands[1][1] == src.commands[0][1]
+    assert "missing" not in ros_procs.log(proc)
+
+
+def test_a_waiting_damper_without_an_estimator_goes_on_after_half_a_second(ros_procs, ros_node):
+    src, proc = _waiting_damper(ros_procs, ros_node)
+    sent = time.monotonic()
+    src.state_pub.publish(src.state)
+    ros_node.spin_until(lambda: src.commands, 5, "the answer after the watchdog")
+    assert 0.45 < src.commands[0][0] - sent < 1.5
+    assert "estimate for the previous state missing after 0.5 s; going on" in ros_procs.log(proc)

@@ -13,7 +13,10 @@ applied command in the state, stops answering with values after ``stop_time``.
 Estimates travel on ``/upfc/estimate``; references on ``/upfc/reference``. A damper
 applies the estimate that answered a state just before it processes the next one (the
 order of :mod:`upfc_ros.control.loop`); with ``--wait-estimate`` it waits for that
-estimate once it has seen one (exact lockstep equivalence).
+estimate, and holds its first state until it has heard the estimator at all (exact
+lockstep equivalence). A re-published state (the lockstep plant repeats state 0 until
+every controller has answered) is answered again with the same messages: what went out
+before a reader matched is lost.
 """
 
 from __future__ import annotations
@@ -132,6 +135,8 @@ def make_node(kind: str, o: argparse.Namespace):
             self.last_step = -1
             self.early_estimates: list[tuple[int, Estimate]] = []
             self.last_estimate_step = -1
+            self.heard_estimator = False  # an estimate from another node came (or waiting was given up)
+            self.last_answer: list[tuple] = []  # (publisher, message) that answered last_step
             self.pending = []  # states waiting for the previous step's estimate
             self.pending_since = 0.0
             rel = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE, history=HistoryPolicy.KEEP_LAST)
@@ -163,9 +168,13 @@ def make_node(kind: str, o: argparse.Namespace):
         def on_estimate(self, msg) -> None:
             if msg.source == spec.name:
                 return
+            self.heard_estimator = True
+            step = int(msg.answers_step)
+            if step <= self.last_estimate_step or any(s == step for s, _ in self.early_estimates):
+                self._drain()
+                return  # sent again for a re-published state: already taken
             est = self._Estimate(machine=msg.machine, psi2_hat=msg.psi2_hat,
                                  damping_d=msg.damping_d, excitation=msg.excitation)
-            step = int(msg.answers_step)
             if step <= self.last_step:
                 self.ctrl.on_estimate(est)  # it answers a step already processed: for the next
                 self.last_estimate_step = max(self.last_estimate_step, step)
@@ -184,7 +193,13 @@ def make_node(kind: str, o: argparse.Namespace):
         @guarded
         def on_state(self, msg) -> None:
             if int(msg.step) <= self.last_step and not self.pending:
-                return  # a re-published state already answered
+                # A re-published state (the lockstep plant repeats state 0 until every
+                # controller has answered): answer it again with the same messages, which
+                # may have gone out before a reader matched (DDS drops those samples).
+                if int(msg.step) == self.last_step:
+                    for pub, sent in self.last_answer:
+                        pub.publish(sent)
+                return
             self.pending.append(msg)
             if len(self.pending) == 1:
                 self.pending_since = time.monotonic()
@@ -195,6 +210,7 @@ def make_node(kind: str, o: argparse.Namespace):
             if self.pending and time.monotonic() - self.pending_since > 0.5:
                 self.get_logger().warning("estimate for the previous state missing after 0.5 s; going on")
                 self.last_estimate_step = self.last_step
+                self.heard_estimator = True
                 self._drain()
 
         def _drain(self) -> None:
@@ -205,8 +221,13 @@ def make_node(kind: str, o: argparse.Namespace):
                     self.ctrl.on_estimate(item[1])
                     self.last_estimate_step = max(self.last_estimate_step, item[0])
                 self.early_estimates = [e for e in self.early_estimates if e[0] >= k]
-                if self.wait_estimate and 0 <= self.last_estimate_step < self.last_step:
-                    return  # the estimate answering the previous state is still on its way
+                if self.wait_estimate and (not self.heard_estimator if self.last_step < 0
+                                           else 0 <= self.last_estimate_step < self.last_step):
+                    # the estimate answering the previous state is still on its way; the
+                    # first state waits until the estimator is heard at all, so that a
+                    # subscription matched late cannot lose the first estimates (a
+                    # damper then ran on psi2_hat = 0 through ROS and not in-process)
+                    return
                 self.pending.pop(0)
                 self.pending_since = time.monotonic()
                 if k > self.last_step:
@@ -214,6 +235,7 @@ def make_node(kind: str, o: argparse.Namespace):
 
         def _answer(self, msg, k: int) -> None:
             self.last_step = k
+            self.last_answer = []
             snap = convert.msg_to_snapshot(msg)
             t = snap.t
             dt_eps = 1e-9
@@ -238,8 +260,10 @@ def make_node(kind: str, o: argparse.Namespace):
                     pe = self._PE(answers_step=k, machine=est.machine, psi2_hat=est.psi2_hat,
                                   damping_d=est.damping_d, excitation=est.excitation, source=spec.name)
                     pe.stamp = convert.stamp(t)
-                    self.est_pub.publish(pe)
-            self.cmd_pub.publish(convert.update_to_msg(update, spec.name, k, t))
+                    self.last_answer.append((self.est_pub, pe))
+            self.last_answer.append((self.cmd_pub, convert.update_to_msg(update, spec.name, k, t)))
+            for pub, sent in self.last_answer:
+                pub.publish(sent)
 
     return ControllerNode()
 
