@@ -123,11 +123,18 @@ def test_lockstep_run_reproduces_the_in_process_run(ros_procs, ros_node, tmp_pat
     assert list(lis.states[700].open_branches) == ["L1"]
 
 
-def test_launch_command_runs_the_default_scenario(tmp_path):
-    """`upfc-ros launch` (what `make demo` runs) supervises the graph and prints the summary."""
+@pytest.mark.parametrize("compose", [False, True], ids=["processes", "composed"])
+def test_launch_command_runs_the_default_scenario(tmp_path, compose):
+    """`upfc-ros launch` (what `make demo` runs) supervises the graph and prints the summary;
+    with `--compose` the controllers run inside the plant's process."""
     out = subprocess.run([sys.executable, "-m", "upfc_ros.cli", "launch", "--duration", "0.8",
-                          "--out", str(tmp_path)], capture_output=True, text=True, timeout=180)
+                          "--out", str(tmp_path), *(["--compose"] if compose else [])],
+                         capture_output=True, text=True, timeout=180)
     assert out.returncode == 0, out.stdout + out.stderr
+    assert ("3 controller(s) composed in the plant" in out.stdout) == compose
+    logdir = re.search(r"logs in (\S+)", out.stdout).group(1)
+    assert sorted(os.listdir(logdir)) == (["plant.log"] if compose else
+                                          ["damper.log", "estimator.log", "plant.log", "regulator.log"])
     assert "two_machine_hybrid: case two_machine, 0.800 s simulated in 800 steps of 1 ms" in out.stdout
     assert re.search(r"event at 0\.500 s: fault L1", out.stdout)
     assert re.search(r"event at 0\.650 s: clear L1", out.stdout)
