@@ -384,6 +384,9 @@ def test_realtime_run_publishes_consistent_diagnostics(ros_procs, ros_node):
     ("plant", ["--compose"],
      "plant: parameter compose needs a scenario (--scenario NAME): the composed controllers are its entries"),
     ("plant", ["--ros-args", "-p", "mode:=fast"], "plant: parameter mode must be realtime or lockstep, not 'fast'"),
+    ("plant", ["--scenario", "nope"], "plant: nope: scenario: no such scenario file; known: "),
+    ("lead_lag_damper", ["--scenario", "two_machine_hybrid", "--controller", "nope"],
+     "two_machine_hybrid.yaml: controllers: no lead_lag_damper entry named 'nope'; entries: regulator"),
     ("lead_lag_damper", ["--ros-args", "-p", "state_reliability:=sometimes"],
      "lead_lag_damper: parameter state_reliability must be reliable or best_effort, not 'sometimes'"),
 ])

@@ -160,7 +160,7 @@ def make_node(o: argparse.Namespace):
                 raise ParameterError("parameter decimation must be >= 1")
             if self.compose and not scenario:
                 raise ParameterError("parameter compose needs a scenario (--scenario NAME): the composed "
-                                 "controllers are its entries")
+                                     "controllers are its entries")
             self.scenario = None
             if scenario:
                 sc = self.scenario = load_scenario(scenario)
@@ -496,6 +496,10 @@ def make_nodes(o: argparse.Namespace) -> list:
             nodes.append(controller_node.make_node(entry.type, options))
             plant.expect.add(entry.name)
         plant.get_logger().info(f"composed: {[n.get_name() for n in nodes[1:]]} run in this process")
+        if plant.mode == "realtime":
+            plant.get_logger().warning(
+                "composed in real time: one thread serves the plant's schedule and every controller, "
+                "measured worse than a process per node (docs/graph.md, composition)")
     return nodes
 
 
