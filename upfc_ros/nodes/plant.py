@@ -489,7 +489,7 @@ def make_nodes(o: argparse.Namespace) -> list:
 
     plant = make_node(o)
     nodes = [plant]
-    if plant.compose:
+    if plant.compose and plant.scenario.controllers:
         for entry in plant.scenario.controllers:
             args = controller_node.scenario_args(plant.scenario, entry, plant.mode)
             options = controller_node.build_parser(entry.type).parse_args(args)
