@@ -16,11 +16,10 @@ Runs real processes (``ros2 run upfc_ros ...``) on a private ROS domain:
 3. the baselines of that real-time figure, in the same command: the plant alone in real
    time (no subscriber, nothing to wait for) for ``--alone-seconds``, whose overruns are
    what this machine's wake-ups cost a 1 ms loop doing nothing but its own step; and how
-   late this machine
-   wakes a thread that sleeps to the same absolute 1 ms schedule as the plant (under
-   SCHED_FIFO where permitted, as the plant). A command's round trip crosses four such
-   wake-ups (the DDS receive thread and the executor, in the controller and back in the
-   plant), so their tail bounds the latency's.
+   late this machine wakes a thread that sleeps to the same absolute 1 ms schedule as
+   the plant (under SCHED_FIFO where permitted, as the plant). A command's round trip
+   crosses four such wake-ups (the DDS receive thread and the executor, in the
+   controller and back in the plant), so their tail bounds the latency's.
 
 Usage: ``. .venv/bin/activate && python bench/bench_graph.py [--realtime-seconds 60]``.
 """
@@ -30,36 +29,18 @@ from __future__ import annotations
 import argparse
 import dataclasses
 import os
-import signal
 import statistics
-import subprocess
 import tempfile
 import time
 from pathlib import Path
 
 import numpy as np
 
-from upfc_ros.commands.launch import graph_commands
+from upfc_ros.commands.launch import graph_commands, ros2_run, start, stop
 from upfc_ros.nodes.plant import parse_closing_line
 from upfc_ros.scenario import load_scenario
 
 SCENARIO = "two_machine_leadlag"  # plant + AC/DC regulator + lead-lag damper, all at 1 ms
-
-
-def start(args: list[str], log: Path) -> subprocess.Popen:
-    return subprocess.Popen(["ros2", "run", "upfc_ros", *args], stdout=open(log, "w"),
-                            stderr=subprocess.STDOUT, start_new_session=True)
-
-
-def stop(procs: list[subprocess.Popen]) -> None:
-    for p in procs:
-        if p.poll() is None:
-            os.killpg(p.pid, signal.SIGINT)
-    for p in procs:
-        try:
-            p.wait(10)
-        except subprocess.TimeoutExpired:
-            os.killpg(p.pid, signal.SIGKILL)
 
 
 def run_graph(tmp: Path, mode: str, seconds: float, controllers: bool, compose: bool = False) -> dict[str, float]:
@@ -70,7 +51,7 @@ def run_graph(tmp: Path, mode: str, seconds: float, controllers: bool, compose: 
     sc = load_scenario(SCENARIO)
     if not controllers:
         sc = dataclasses.replace(sc, controllers=())
-    procs = {name: start([exe, *args], tmp / f"{mode}_{name}.log")
+    procs = {name: start(ros2_run(exe) + args, tmp / f"{mode}_{name}.log")
              for name, exe, args in graph_commands(sc, mode, seconds, decimation=1, compose=compose)}
     plant = procs.pop("plant")
     plant.wait(600)

@@ -68,3 +68,11 @@ def test_lockstep_has_no_hold_and_accepts_late_answers(arb):
     arb.enforce_hold(5000)
     assert arb.owners[M_SR] == "lead_lag"
     assert arb.offer("lead_lag", {M_SR: 0.03}, 500, 700).accepted
+
+
+def test_an_answer_repeated_for_a_re_published_state_is_accepted_and_marked(arb):
+    first = arb.offer("damper", {M_SR: 0.02}, 0, 0)
+    again = arb.offer("damper", {M_SR: 0.02}, 0, 0)
+    assert first.accepted and not first.repeat
+    assert again.accepted and again.repeat and arb.rejected == 0 and arb.cmd[0, 2] == 0.02
+    assert not arb.offer("damper", {M_SR: 0.02}, 1, 1).repeat

@@ -61,7 +61,8 @@ def ros2_run(exe: str) -> list[str]:
     return [ros2, "run", "upfc_ros", exe]
 
 
-def _start(cmd: list[str], log_path: Path) -> subprocess.Popen:
+def start(cmd: list[str], log_path: Path) -> subprocess.Popen:
+    """Start ``cmd`` in a process group of its own, its output into ``log_path``."""
     log = open(log_path, "w")
     return subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
 
@@ -152,7 +153,7 @@ def run(args: argparse.Namespace) -> int:
     for pname, exe, pargs in cmds:
         if exe == "recorder":
             pargs = ["--output", args.record]
-        procs[pname] = _start(ros2_run(exe) + pargs, logdir / f"{pname}.log")
+        procs[pname] = start(ros2_run(exe) + pargs, logdir / f"{pname}.log")
         if pname == "plant" and args.record:
             _wait_for_text(logdir / "recorder.log", RECORDER_SEES_PLANT, 60.0)
     status = 0

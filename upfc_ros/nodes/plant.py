@@ -398,13 +398,11 @@ def make_node(o: argparse.Namespace):
             now = time.monotonic()
             update = convert.msg_to_update(msg)
             mask_ok = all(convert.mask_is_valid(d.channel_mask) for d in msg.devices)
-            src = self.arb.sources.get(msg.source)
-            again = src is not None and not src.dropped and src.last_step >= int(msg.answers_step)
             verdict = self.arb.offer(msg.source, update, int(msg.answers_step), self.sim.step_index, mask_ok)
             self._flush_log()
             if verdict.accepted:
                 sent = self.published_at.get(int(msg.answers_step))
-                if sent is not None and not again:  # an answer repeated for a re-published state 0: once
+                if sent is not None and not verdict.repeat:  # an answer to a re-published state 0: once
                     self.latency.add(now - sent)
             else:
                 self._log_rejection(msg.source, verdict)

@@ -40,6 +40,7 @@ class Verdict:
     accepted: bool
     reason: str = ""
     kind: str = ""  # of a rejection: mask, future, stale, late, device, finite, range
+    repeat: bool = False  # accepted, and the source had answered this step already (a re-published state)
 
 
 @dataclass
@@ -109,6 +110,8 @@ class ChannelArbiter:
         if src is None or src.dropped:
             src = self.sources[source] = Source(source)
             self.log.append(f"step {step}: {source} joined")
+        if src.last_step >= answers_step:
+            verdict = Verdict(True, repeat=True)
         src.last_step = max(src.last_step, answers_step)
         for ch, v in update.items():
             owner = self.owners.get(ch)
