@@ -166,13 +166,14 @@ def test_analyze_prints_text_with_units_json_and_a_plot(live, tmp_path, capsys):
     assert (tmp_path / "m.png").stat().st_size > 20_000
 
 
-@pytest.mark.parametrize("rate", [1.0, 10.0])
-def test_replay_then_record_gives_the_same_payloads_in_order(live, tmp_path, rate):
-    procs = Processes(tmp_path / "logs")
+def _replay_into_a_recorder(bag, out, rate: float):
+    """Replay ``bag``'s REPLAYED topics at ``rate`` into a fresh recorder; the two bags and
+    the recorder's log."""
+    procs = Processes(out / "logs")
     try:
-        procs.start("recorder", "recorder", "--output", str(tmp_path / "again"), "--topics", *REPLAYED)
+        procs.start("recorder", "recorder", "--output", str(out / "again"), "--topics", *REPLAYED)
         wait_for_log(procs, "recorder", "recording into", 30.0)
-        procs.start("replay", "replay", str(live["bag"]), "--rate", str(rate), "--topics", *REPLAYED)
+        procs.start("replay", "replay", str(bag), "--rate", str(rate), "--topics", *REPLAYED)
         deadline = time.monotonic() + 60
         while procs.procs["replay"].poll() is None:
             assert time.monotonic() < deadline, procs.log("replay")
@@ -181,12 +182,29 @@ def test_replay_then_record_gives_the_same_payloads_in_order(live, tmp_path, rat
         assert procs.signal("recorder", signal.SIGINT) == 0, procs.log("recorder")
     finally:
         procs.stop_all()
-    src, again = open_bag(live["bag"]), open_bag(tmp_path / "again")
+    src, again = open_bag(bag), open_bag(out / "again")
     for topic in REPLAYED:
         sent = [m.data for m in src.select(topic)]
         got = [m.data for m in again.select(topic)]
         assert len(got) == len(sent), f"{topic}: {len(sent) - len(got)} lost at rate {rate}"
         assert got == sent, f"{topic}: payloads differ or out of order"
+    return src, again, procs.log("recorder")
+
+
+@pytest.mark.parametrize("rate", [1.0, 10.0])
+def test_replay_then_record_gives_the_same_payloads_in_order(live, tmp_path, rate):
+    src, again, _ = _replay_into_a_recorder(live["bag"], tmp_path, rate)
     wall = (again.end_ns - again.start_ns) / 1e9
     recorded = (src.select(REPLAYED[0])[-1].log_time - src.select(REPLAYED[0])[0].log_time) / 1e9
     assert wall == pytest.approx(recorded / rate, rel=0.5, abs=0.3)   # paced, not flooded
+
+
+def test_a_flooded_recorder_holds_the_replay_back_and_loses_nothing(live, tmp_path):
+    """At 1000x the replay publishes the 3000 commands in a few ms, far faster than the
+    recorder writes them. Its reliable keep-all readers leave what they have not taken
+    unacknowledged and the replay's writers resend it: nothing is lost, and the resent
+    samples keep their place in log-time order. Before, with keep last 1000, the readers
+    overwrote 100-800 commands (in CI 122 at 10x), and a resent sample's late reception
+    stamp put it after its successors (1 run in 2)."""
+    _, again, log = _replay_into_a_recorder(live["bag"], tmp_path, 1000.0)
+    assert ", 0 dropped," in log

@@ -10,6 +10,17 @@ The topics of the upfc_ros graph (``/grid/state``, ``/upfc/command``, ``/clock``
 have known types, so the recorder subscribes to them at start, before any publisher
 exists: a plant started after the recorder loses no message to discovery delay.
 
+Subscriptions are reliable and keep all (``--depth 0``, the default): a recorder that falls
+behind leaves the samples it has not taken unacknowledged, so the publisher's history
+holds them and resends them, instead of the reader's history overwriting them (with
+keep last 1000 a replay flooded at ``--rate 1000`` lost 179 of 3003 commands; keep all
+loses none). The publishers are never blocked by it: the graph's writers keep last, so a
+recorder further behind than a writer's depth loses the oldest samples, counted below.
+A message's log time is its DDS reception time, but never earlier than that of the
+publisher's message before it. DDS stamps a sample when its datagram arrives: a sample
+lost in transit and resent arrives 10-20 ms after its successors were stamped, and DDS
+delivers them in order after it, so their own stamps would put them before it in every
+reader's log-time order (measured at ``--rate 1000``: 3 such inversions per 1000 states).
 Drops are counted per publisher from the DDS publication sequence numbers: a gap
 between two messages received from one publisher is a message the recorder missed.
 A line with messages written and dropped is logged every ``--report-period`` s and
@@ -71,8 +82,9 @@ def build_parser() -> argparse.ArgumentParser:
                    help="log messages written/dropped every S seconds (default 5)")
     p.add_argument("--min-free", type=float, default=64.0, metavar="MB",
                    help="refuse to start with less free disk space than this (MB, default 64)")
-    p.add_argument("--depth", type=int, default=1000,
-                   help="subscription history depth (default 1000; reliable, keep last)")
+    p.add_argument("--depth", type=int, default=0, metavar="N",
+                   help="subscription history: 0 keeps all (default: a recorder that falls behind "
+                        "holds the publishers back instead of losing messages), N keeps the last N")
     return p
 
 
@@ -125,7 +137,8 @@ def make_node(o: argparse.Namespace, writer):
             super().__init__("recorder")
             self.writer = writer
             self.subs: dict[str, tuple[str, object, bool]] = {}  # topic -> (type, sub, reliable)
-            self.last_seq: dict[bytes, int] = {}
+            self.last_seq: dict[bytes, int] = {}    # publisher GID -> its last sequence number
+            self.last_time: dict[bytes, int] = {}   # publisher GID -> its last log time (ns)
             self.dropped = 0
             self.write_errors = 0
             self.failed: str = ""
@@ -151,7 +164,8 @@ def make_node(o: argparse.Namespace, writer):
                     self.skipped.add(topic)
                     self.get_logger().warning(f"not recording {topic}: {exc}")
                 return
-            qos = QoSProfile(depth=o.depth, history=HistoryPolicy.KEEP_LAST,
+            history = HistoryPolicy.KEEP_LAST if o.depth > 0 else HistoryPolicy.KEEP_ALL
+            qos = QoSProfile(depth=max(o.depth, 1), history=history,
                              reliability=ReliabilityPolicy.RELIABLE if reliable else ReliabilityPolicy.BEST_EFFORT)
             old = self.subs.get(topic)
             if old is not None:
@@ -205,8 +219,9 @@ def make_node(o: argparse.Namespace, writer):
                 if last is not None and seq > last + 1:
                     self.dropped += seq - last - 1
                 self.last_seq[gid] = max(seq, last or 0)
-                self.writer.write(topic, data, int(info["received_timestamp"]),
-                                  int(info["source_timestamp"]), seq)
+                log_time = max(int(info["received_timestamp"]), self.last_time.get(gid, 0))
+                self.last_time[gid] = log_time
+                self.writer.write(topic, data, log_time, int(info["source_timestamp"]), seq)
             except OSError as exc:
                 self.failed = f"writing {self.writer.current_path} failed: {exc.strerror}"
                 self.get_logger().error(self.failed + "; messages from now on are dropped")
@@ -276,6 +291,7 @@ def main(argv=None) -> int:
         while running():
             executor.spin_once(timeout_sec=STOP.SLICE)   # timers, and one message that woke it
             node.drain()
+        node.drain()  # what DDS had already delivered when the stop came goes into the bag too
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
