@@ -36,7 +36,8 @@ from pathlib import Path
 
 import numpy as np
 
-from upfc_ros.commands.launch import graph_commands, ros2_run, start, stop
+from upfc_ros import processes
+from upfc_ros.commands.launch import graph_commands, ros2_run
 from upfc_ros.nodes.plant import parse_closing_line
 from upfc_ros.scenario import load_scenario
 
@@ -51,11 +52,11 @@ def run_graph(tmp: Path, mode: str, seconds: float, controllers: bool, compose: 
     sc = load_scenario(SCENARIO)
     if not controllers:
         sc = dataclasses.replace(sc, controllers=())
-    procs = {name: start(ros2_run(exe) + args, tmp / f"{mode}_{name}.log")
+    procs = {name: processes.start(ros2_run(exe) + args, tmp / f"{mode}_{name}.log")
              for name, exe, args in graph_commands(sc, mode, seconds, decimation=1, compose=compose)}
     plant = procs.pop("plant")
     plant.wait(600)
-    stop(list(procs.values()))
+    processes.stop_all(procs.values())
     log = tmp / f"{mode}_plant.log"
     figures = parse_closing_line(log.read_text())
     if figures is None:

@@ -26,6 +26,8 @@ from pathlib import Path
 
 import pytest
 
+from upfc_ros import processes
+
 REPO = Path(__file__).resolve().parents[1]
 _domain_lock = None
 
@@ -81,36 +83,21 @@ class RosProcesses:
         assert ros2, 'no ros2 on PATH: run `make setup` (it installs a launcher into .venv/bin)'
         n = sum(1 for p in self.procs if p.exe == exe)
         log_path = self.logdir / f'{exe}.{n}.log'
-        log = open(log_path, 'w')
-        p = subprocess.Popen([ros2, 'run', package, exe, *args], stdout=log,
-                             stderr=subprocess.STDOUT, start_new_session=True)
-        log.close()
+        p = processes.start([ros2, 'run', package, exe, *args], log_path)
         p.exe, p.log_path = exe, log_path
         self.procs.append(p)
         return p
 
     @staticmethod
-    def _signal(p, sig):
-        try:
-            os.killpg(p.pid, sig)
-        except ProcessLookupError:
-            pass
-
-    def kill(self, p, sig=signal.SIGKILL, timeout=10.0) -> int:
+    def kill(p, sig=signal.SIGKILL, timeout=10.0) -> int:
         """Send ``sig`` to the process's group and wait for it to end."""
-        self._signal(p, sig)
+        processes.send(p, sig)
         return p.wait(timeout)
 
-    def stop(self, p, timeout=10.0) -> int:
+    @staticmethod
+    def stop(p, timeout=10.0) -> int:
         """SIGINT, then SIGKILL after ``timeout``; return the exit status."""
-        if p.poll() is None:
-            self._signal(p, signal.SIGINT)
-            try:
-                p.wait(timeout)
-            except subprocess.TimeoutExpired:
-                self._signal(p, signal.SIGKILL)
-                p.wait()
-        return p.returncode
+        return processes.stop(p, signal.SIGINT, timeout)
 
     def log(self, p) -> str:
         return Path(p.log_path).read_text(errors='replace')
@@ -121,11 +108,7 @@ class RosProcesses:
                 f'{p.exe} exited with status {p.returncode}:\n{self.log(p)[-3000:]}')
 
     def stop_all(self):
-        for p in self.procs:
-            if p.poll() is None:
-                self._signal(p, signal.SIGINT)
-        for p in self.procs:
-            self.stop(p, timeout=5.0)
+        processes.stop_all(self.procs, timeout=5.0)
 
 
 @pytest.fixture

@@ -14,13 +14,14 @@ until every controller has answered and every process subscribes to ``/grid/stat
 
 from __future__ import annotations
 
-import os
 import signal
 import subprocess
 import sys
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+
+from upfc_ros import processes
 
 MODULES = {
     "plant": "upfc_ros.nodes.plant",
@@ -42,50 +43,34 @@ def node_command(exe: str, *args: str) -> list[str]:
 
 @dataclass
 class Processes:
-    """Node processes of one run, each in its own process group."""
+    """Node processes of one run by name, each in its own process group
+    (:mod:`upfc_ros.processes`), its output in ``<logdir>/<name>.log``."""
 
     logdir: Path
     procs: dict[str, subprocess.Popen] = field(default_factory=dict)
 
     def start(self, name: str, exe: str, *args: str) -> subprocess.Popen:
         self.logdir.mkdir(parents=True, exist_ok=True)
-        with open(self.logdir / f"{name}.log", "w") as log:
-            p = subprocess.Popen(node_command(exe, *args), stdout=log, stderr=subprocess.STDOUT,
-                                 start_new_session=True)
-        self.procs[name] = p
-        return p
+        self.procs[name] = processes.start(node_command(exe, *args), self.log_path(name))
+        return self.procs[name]
+
+    def log_path(self, name: str) -> Path:
+        return self.logdir / f"{name}.log"
 
     def log(self, name: str) -> str:
-        return (self.logdir / f"{name}.log").read_text(errors="replace")
+        return self.log_path(name).read_text(errors="replace")
 
     def signal(self, name: str, sig: int = signal.SIGINT, timeout: float = 15.0) -> int:
         """Send ``sig`` to ``name``'s process group, wait; SIGKILL after ``timeout`` s."""
-        p = self.procs[name]
-        if p.poll() is None:
-            try:
-                os.killpg(p.pid, sig)
-            except ProcessLookupError:
-                pass
-            try:
-                p.wait(timeout)
-            except subprocess.TimeoutExpired:
-                os.killpg(p.pid, signal.SIGKILL)
-                p.wait()
-        return p.returncode
+        return processes.stop(self.procs[name], sig, timeout)
 
     def stop_all(self) -> None:
-        for name in list(self.procs):
-            self.signal(name, signal.SIGINT, timeout=5.0)
+        processes.stop_all(self.procs.values(), timeout=5.0)
 
 
 def wait_for_log(procs: Processes, name: str, text: str, timeout: float) -> None:
     """Wait until ``text`` appears in ``name``'s log; raise with the log if it does not."""
-    deadline = time.monotonic() + timeout
-    while text not in procs.log(name):
-        if procs.procs[name].poll() is not None or time.monotonic() > deadline:
-            raise RuntimeError(f"{name} did not log {text!r} within {timeout:g} s "
-                               f"(exit {procs.procs[name].poll()}):\n{procs.log(name)[-3000:]}")
-        time.sleep(0.05)
+    processes.wait_for_text(procs.log_path(name), text, timeout, procs.procs[name])
 
 
 def start_scenario(procs: Processes, scenario: str, duration: float, decimation: int,

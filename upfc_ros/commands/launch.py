@@ -16,13 +16,13 @@ from __future__ import annotations
 import argparse
 import os
 import shutil
-import signal
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
 
+from .. import processes
 from ..nodes._common import CONTROLLER_PRIORITY, PLANT_PRIORITY
 from ..nodes.controller_node import scenario_args
 
@@ -61,39 +61,7 @@ def ros2_run(exe: str) -> list[str]:
     return [ros2, "run", "upfc_ros", exe]
 
 
-def start(cmd: list[str], log_path: Path) -> subprocess.Popen:
-    """Start ``cmd`` in a process group of its own, its output into ``log_path``."""
-    log = open(log_path, "w")
-    return subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, start_new_session=True)
-
-
 RECORDER_SEES_PLANT = "/grid/state (upfc_ros_msgs/msg/GridState): 1 publisher"
-
-
-def _wait_for_text(path: Path, text: str, timeout: float) -> None:
-    deadline = time.monotonic() + timeout
-    while time.monotonic() < deadline:
-        if path.exists() and text in path.read_text(errors="replace"):
-            return
-        time.sleep(0.05)
-    raise SystemExit(f"upfc-ros launch: {path.stem} did not log {text!r} within {timeout:g} s; see {path}")
-
-
-def stop(procs: list[subprocess.Popen], timeout: float = 10.0) -> None:
-    """SIGINT every process group, then SIGKILL what is still alive after ``timeout``."""
-    for p in procs:
-        if p.poll() is None:
-            try:
-                os.killpg(p.pid, signal.SIGINT)
-            except ProcessLookupError:
-                pass
-    deadline = time.monotonic() + timeout
-    for p in procs:
-        try:
-            p.wait(max(0.1, deadline - time.monotonic()))
-        except subprocess.TimeoutExpired:
-            os.killpg(p.pid, signal.SIGKILL)
-            p.wait()
 
 
 def graph_commands(sc, mode: str, duration: float, decimation: int, trajectory_out: str = "",
@@ -153,9 +121,13 @@ def run(args: argparse.Namespace) -> int:
     for pname, exe, pargs in cmds:
         if exe == "recorder":
             pargs = ["--output", args.record]
-        procs[pname] = start(ros2_run(exe) + pargs, logdir / f"{pname}.log")
+        procs[pname] = processes.start(ros2_run(exe) + pargs, logdir / f"{pname}.log")
         if pname == "plant" and args.record:
-            _wait_for_text(logdir / "recorder.log", RECORDER_SEES_PLANT, 60.0)
+            try:
+                processes.wait_for_text(logdir / "recorder.log", RECORDER_SEES_PLANT, 60.0, procs["recorder"])
+            except processes.LogTimeout as exc:
+                processes.stop_all(procs.values())
+                raise SystemExit(f"upfc-ros launch: {exc}") from None
     status = 0
     reported: set[str] = set()
     try:
@@ -174,7 +146,7 @@ def run(args: argparse.Namespace) -> int:
         print("upfc-ros launch: interrupted, stopping the graph", flush=True)
         status = 130
     wall = time.monotonic() - t0
-    stop(list(procs.values()))
+    processes.stop_all(procs.values())
     if procs["plant"].returncode not in (0, None) and status == 0:
         status = 1
     if not traj_path.exists():
