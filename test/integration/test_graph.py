@@ -466,3 +466,17 @@ def test_a_waiting_damper_without_an_estimator_goes_on_after_half_a_second(ros_p
     ros_node.spin_until(lambda: src.commands, 5, "the answer after the watchdog")
     assert 0.45 < src.commands[0][0] - sent < 1.5
     assert "estimate for the previous state missing after 0.5 s; going on" in ros_procs.log(proc)
+
+
+def test_a_composed_plant_in_real_time_warns_and_still_serves_its_controllers(ros_procs):
+    from upfc_ros.nodes.plant import parse_closing_line
+    plant = ros_procs.start("plant", "--scenario", "two_machine_leadlag", "--compose", "--mode", "realtime",
+                            "--duration", "2", "--rt-priority", "0")
+    assert plant.wait(60) == 0, ros_procs.log(plant)
+    log = ros_procs.log(plant)
+    assert "composed: ['regulator', 'damper'] run in this process" in log
+    assert "composed in real time: one thread serves the plant's schedule and every controller" in log
+    final = parse_closing_line(log)
+    assert final and abs(final["steps"] - 2000) <= 1   # 2 s at 1 ms (timed from step 1)
+    # both controllers answer within the process: about one command each per state
+    assert 0.5 * 2 * 2000 <= final["commands"] <= 2 * 2000 + 2, final
