@@ -3,7 +3,11 @@ with an AC/DC regulator answering every state on /upfc/command at 1 kHz, recorde
 ``--duration`` s (default 60), ``--runs`` times (default 3). Prints per run the messages
 written, the messages dropped (DDS sequence gaps, the recorder's count), the states
 missing between the first and last recorded, the message rate, the bag size, and the
-medians. A figure, not a timed test:  python bench/bench_recorder.py [--duration 60]
+medians. Then a flood: the example bag ``bags/two_machine_hybrid`` replayed at ``--flood-rate``
+(default 1000x: its 5000 messages in a few ms) into the recorder as it is (keep all) and,
+as the baseline in the same command, with ``--depth 1000`` (keep last, its former
+default), ``--flood-runs`` times each; per run the messages lost and the inversions of
+publication order in log-time order. A figure, not a timed test:  python bench/bench_recorder.py [--duration 60]
 """
 from __future__ import annotations
 
@@ -18,6 +22,10 @@ from pathlib import Path
 from upfc_ros.bag.analysis import trajectory_from_bag
 from upfc_ros.bag.reader import open_bag
 from upfc_ros.bag.record_run import Processes, wait_for_log
+
+REPO = Path(__file__).resolve().parents[1]
+FLOOD_BAG = REPO / "bags" / "two_machine_hybrid"
+FLOOD_TOPICS = ["/grid/state", "/clock", "/upfc/command", "/grid/executed_events"]
 
 
 def one_run(root: Path, duration: float) -> dict:
@@ -51,10 +59,34 @@ def one_run(root: Path, duration: float) -> dict:
             "plant": plant_line[-1].split("]: ")[-1] if plant_line else "?"}
 
 
+def flood_run(root: Path, rate: float, recorder_args: list[str]) -> dict:
+    """Replay FLOOD_BAG at ``rate`` into a recorder started with ``recorder_args``; the
+    messages lost and those out of order (per topic, against the bag's own order)."""
+    procs = Processes(root / "logs")
+    try:
+        procs.start("recorder", "recorder", "--output", str(root / "again"), "--topics", *FLOOD_TOPICS,
+                    *recorder_args)
+        wait_for_log(procs, "recorder", "recording into", 30.0)
+        procs.start("replay", "replay", str(FLOOD_BAG), "--rate", str(rate), "--topics", *FLOOD_TOPICS)
+        procs.procs["replay"].wait(120)
+        procs.signal("recorder")
+    finally:
+        procs.stop_all()
+    src, again = open_bag(FLOOD_BAG), open_bag(root / "again")
+    lost = disordered = 0
+    for t in FLOOD_TOPICS:
+        seq = [m.sequence for m in again.select(t)]       # the replay's publication order, in log-time order
+        lost += len(src.select(t)) - len(seq)
+        disordered += sum(b < a for a, b in zip(seq, seq[1:]))
+    return {"sent": sum(len(src.select(t)) for t in FLOOD_TOPICS), "lost": lost, "disordered": disordered}
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--duration", type=float, default=60.0, help="s of recording per run (default 60)")
     ap.add_argument("--runs", type=int, default=3, help="runs (default 3)")
+    ap.add_argument("--flood-rate", type=float, default=1000.0, help="replay speed of the flood (default 1000)")
+    ap.add_argument("--flood-runs", type=int, default=3, help="flood runs per recorder setting (default 3; 0: none)")
     a = ap.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     os.environ.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 50))
@@ -70,6 +102,14 @@ def main() -> None:
     print(f"median of {a.runs} runs of {a.duration:g} s: {med['messages']:.0f} messages at {med['rate']:.0f} msg/s, "
           f"{med['dropped']:.0f} dropped, {med['missing_states']:.0f} states missing, {med['mb']:.2f} MB "
           f"({med['mb'] / a.duration * 60:.1f} MB per minute)")
+    for label, args in (("keep all (default)", []), ("keep last 1000 (baseline)", ["--depth", "1000"])):
+        runs = []
+        for _ in range(a.flood_runs):
+            with tempfile.TemporaryDirectory(prefix="bench_flood_") as d:
+                runs.append(flood_run(Path(d), a.flood_rate, args))
+        if runs:
+            print(f"flood at {a.flood_rate:g}x, recorder {label}: of {runs[0]['sent']} messages lost "
+                  f"{[r['lost'] for r in runs]}, inversions {[r['disordered'] for r in runs]}", flush=True)
 
 
 if __name__ == "__main__":
