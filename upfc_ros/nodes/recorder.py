@@ -139,7 +139,7 @@ def make_node(o: argparse.Namespace, writer):
             self.subs: dict[str, tuple[str, object, bool]] = {}  # topic -> (type, sub, reliable)
             self.last_seq: dict[bytes, int] = {}    # publisher GID -> its last sequence number
             self.last_time: dict[bytes, int] = {}   # publisher GID -> its last log time (ns)
-            self.dropped = 0
+            self.dropped: dict[str, int] = {}       # topic -> messages missed (sequence gaps)
             self.write_errors = 0
             self.failed: str = ""
             self.started = time.monotonic()
@@ -209,7 +209,7 @@ def make_node(o: argparse.Namespace, writer):
         def on_message(self, topic: str, data: bytes, info: dict) -> None:
             try:
                 if self.failed:
-                    self.dropped += 1
+                    self._drop(topic, 1)
                     return
                 if topic not in self.writer.topics:
                     self._declare(topic)
@@ -217,7 +217,7 @@ def make_node(o: argparse.Namespace, writer):
                 seq = int(info["publication_sequence_number"] or 0)
                 last = self.last_seq.get(gid)
                 if last is not None and seq > last + 1:
-                    self.dropped += seq - last - 1
+                    self._drop(topic, seq - last - 1)
                 self.last_seq[gid] = max(seq, last or 0)
                 log_time = max(int(info["received_timestamp"]), self.last_time.get(gid, 0))
                 self.last_time[gid] = log_time
@@ -229,6 +229,9 @@ def make_node(o: argparse.Namespace, writer):
                 self.write_errors += 1
                 self.get_logger().error(f"{topic}: message not written: {exc!r}",
                                         throttle_duration_sec=1.0)
+
+        def _drop(self, topic: str, n: int) -> None:
+            self.dropped[topic] = self.dropped.get(topic, 0) + n
 
         def drain(self) -> int:
             """Take every message waiting in every subscription (no executor overhead per
@@ -254,8 +257,10 @@ def make_node(o: argparse.Namespace, writer):
 
         def status_line(self) -> str:
             mb = self.writer.bytes_written() / 1e6
+            where = ", ".join(f"{t} {n}" for t, n in sorted(self.dropped.items()))
             return (f"{self.writer.message_count} messages written on {len(self.writer.topics)} topics, "
-                    f"{self.dropped} dropped, {self.write_errors} write errors, {mb:.2f} MB in "
+                    f"{sum(self.dropped.values())} dropped{f' ({where})' if where else ''}, "
+                    f"{self.write_errors} write errors, {mb:.2f} MB in "
                     f"{len(self.writer.files)} file(s), {time.monotonic() - self.started:.1f} s")
 
         @guarded
