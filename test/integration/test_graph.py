@@ -418,12 +418,20 @@ class StateSource:
         qos = QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE)
         snap = Simulator(load_scenario("two_machine_hybrid").case).snapshot()
         self.state = convert.StateMessage(snap).fill(snap)
+        self.dt = load_scenario("two_machine_hybrid").case.dt
         self.commands: list[tuple[float, object]] = []
         self.state_pub = ros_node.node.create_publisher(GridState, "/grid/state", qos)
         self.est_pub = ros_node.node.create_publisher(ParameterEstimate, "/upfc/estimate", qos)
         ros_node.node.create_subscription(UpfcCommand, "/upfc/command",
                                           lambda m: self.commands.append((time.monotonic(), m)), qos)
         self._PE = ParameterEstimate
+
+    def state_at(self, step: int):
+        """State 0's values stamped as step ``step`` (what a controller answers is the step)."""
+        import copy
+        msg = copy.copy(self.state)
+        msg.step, msg.sim_time = step, step * self.dt
+        return msg
 
     def estimate(self, step: int):
         self.est_pub.publish(self._PE(answers_step=step, machine="G1", psi2_hat=0.0, source="estimator"))
@@ -445,7 +453,7 @@ def test_a_waiting_damper_holds_its_first_state_until_it_hears_the_estimator(ros
     the cause of a bag recording off the in-process run by 3e-4 deg), and a re-published
     state is answered again with the same command."""
     src, proc = _waiting_damper(ros_procs, ros_node)
-    src.state_pub.publish(src.state)
+    src.state_pub.publish(src.state_at(0))
     ros_node.spin_for(0.3)
     assert src.commands == [], "answered its first state before hearing the estimator"
     heard = time.monotonic()
@@ -459,13 +467,32 @@ def test_a_waiting_damper_holds_its_first_state_until_it_hears_the_estimator(ros
     assert "missing" not in ros_procs.log(proc)
 
 
-def test_a_waiting_damper_without_an_estimator_goes_on_after_half_a_second(ros_procs, ros_node):
+def test_a_waiting_damper_without_an_estimator_goes_on_after_its_waits(ros_procs, ros_node):
+    """The first state waits FIRST_ESTIMATE_WAIT for the estimator (longer than DDS's late
+    matches), only the newest state waits meanwhile, and once the estimator has been
+    heard a state waits ESTIMATE_WAIT for the estimate answering the previous one."""
+    from upfc_ros.nodes.controller_node import ESTIMATE_WAIT, FIRST_ESTIMATE_WAIT
     src, proc = _waiting_damper(ros_procs, ros_node)
     sent = time.monotonic()
-    src.state_pub.publish(src.state)
-    ros_node.spin_until(lambda: src.commands, 5, "the answer after the watchdog")
-    assert 0.45 < src.commands[0][0] - sent < 1.5
-    assert "estimate for the previous state missing after 0.5 s; going on" in ros_procs.log(proc)
+    src.state_pub.publish(src.state_at(0))
+    ros_node.spin_for(0.2)
+    src.state_pub.publish(src.state_at(3))  # in real time newer states come during the wait
+    ros_node.spin_until(lambda: src.commands, FIRST_ESTIMATE_WAIT + 5, "the answer after the first wait")
+    assert FIRST_ESTIMATE_WAIT - 0.05 < src.commands[0][0] - sent < FIRST_ESTIMATE_WAIT + 1.0
+    ros_node.spin_for(0.3)
+    assert [c.answers_step for _, c in src.commands] == [3]   # the newest state, once
+    assert f"no estimator heard after {FIRST_ESTIMATE_WAIT:g} s; going on" in ros_procs.log(proc)
+    src.estimate(3)
+    ros_node.spin_for(0.2)
+    src.state_pub.publish(src.state_at(4))  # the estimate answering 3 is there: at once
+    ros_node.spin_until(lambda: len(src.commands) >= 2, 2, "the answer to state 4")
+    assert src.commands[1][1].answers_step == 4
+    sent = time.monotonic()
+    src.state_pub.publish(src.state_at(5))  # the estimate answering 4 never comes
+    ros_node.spin_until(lambda: len(src.commands) >= 3, ESTIMATE_WAIT + 5, "the answer to state 5")
+    assert ESTIMATE_WAIT - 0.05 < src.commands[2][0] - sent < ESTIMATE_WAIT + 1.0
+    assert src.commands[2][1].answers_step == 5
+    assert f"estimate for the previous state missing after {ESTIMATE_WAIT:g} s; going on" in ros_procs.log(proc)
 
 
 def test_a_composed_plant_in_real_time_warns_and_still_serves_its_controllers(ros_procs):

@@ -13,10 +13,11 @@ applied command in the state, stops answering with values after ``stop_time``.
 Estimates travel on ``/upfc/estimate``; references on ``/upfc/reference``. A damper
 applies the estimate that answered a state just before it processes the next one (the
 order of :mod:`upfc_ros.control.loop`); with ``--wait-estimate`` it waits for that
-estimate, and holds its first state until it has heard the estimator at all (exact
-lockstep equivalence). A re-published state (the lockstep plant repeats state 0 until
-every controller has answered) is answered again with the same messages: what went out
-before a reader matched is lost.
+estimate (up to ``ESTIMATE_WAIT``), and holds its first state until it has heard the
+estimator at all (up to ``FIRST_ESTIMATE_WAIT``; exact lockstep equivalence). A
+re-published state (the lockstep plant repeats state 0 until every controller has
+answered) is answered again with the same messages: what went out before a reader
+matched is lost.
 """
 
 from __future__ import annotations
@@ -31,6 +32,12 @@ from upfc_ros.nodes._common import (CONTROLLER_PRIORITY, PLANT_PRIORITY, Paramet
 
 TYPES = ("ac_dc_regulator", "lead_lag_damper", "backstepping_damper", "parameter_estimator")
 SLOW_UPDATE = 0.05  # s: an update slower than this is logged (it stalls a lockstep graph)
+# With --wait-estimate: how long a state waits for the estimate answering the previous
+# one (an estimator that died), and how long the first state waits for the estimator to
+# be heard at all. The first is longer than DDS's late matches: a reader here matched a
+# writer up to 2 s after the writer had matched it, and a 0.5 s first wait once let the
+# damper run on psi2_hat = 0 through ROS (a CI run 5e-5 rad off the in-process run).
+ESTIMATE_WAIT, FIRST_ESTIMATE_WAIT = 0.5, 5.0  # s of wall time
 
 
 def build_parser(kind: str) -> argparse.ArgumentParser:
@@ -200,15 +207,21 @@ def make_node(kind: str, o: argparse.Namespace):
                     for pub, sent in self.last_answer:
                         pub.publish(sent)
                 return
-            self.pending.append(msg)
-            if len(self.pending) == 1:
-                self.pending_since = time.monotonic()
+            if self.last_step < 0 and self.pending:
+                self.pending[0] = msg  # the first state waits for the estimator: only the newest waits
+            else:
+                self.pending.append(msg)
+                if len(self.pending) == 1:
+                    self.pending_since = time.monotonic()
             self._drain()
 
         @guarded
         def on_watchdog(self) -> None:
-            if self.pending and time.monotonic() - self.pending_since > 0.5:
-                self.get_logger().warning("estimate for the previous state missing after 0.5 s; going on")
+            first = self.last_step < 0
+            wait = FIRST_ESTIMATE_WAIT if first else ESTIMATE_WAIT
+            if self.pending and time.monotonic() - self.pending_since > wait:
+                what = "no estimator heard" if first else "estimate for the previous state missing"
+                self.get_logger().warning(f"{what} after {wait:g} s; going on")
                 self.last_estimate_step = self.last_step
                 self.heard_estimator = True
                 self._drain()
