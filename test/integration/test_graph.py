@@ -422,8 +422,8 @@ class StateSource:
         self.commands: list[tuple[float, object]] = []
         self.state_pub = ros_node.node.create_publisher(GridState, "/grid/state", qos)
         self.est_pub = ros_node.node.create_publisher(ParameterEstimate, "/upfc/estimate", qos)
-        ros_node.node.create_subscription(UpfcCommand, "/upfc/command",
-                                          lambda m: self.commands.append((time.monotonic(), m)), qos)
+        self.cmd_sub = ros_node.node.create_subscription(
+            UpfcCommand, "/upfc/command", lambda m: self.commands.append((time.monotonic(), m)), qos)
         self._PE = ParameterEstimate
 
     def state_at(self, step: int):
@@ -443,7 +443,8 @@ def _waiting_damper(ros_procs, ros_node):
                            "--wait-estimate")
     ros_node.wait_matched(src.state_pub, 30, procs=lambda: ros_procs.check_alive(proc))
     ros_node.wait_matched(src.est_pub, 30, procs=lambda: ros_procs.check_alive(proc))
-    ros_node.spin_for(0.5)  # the damper's command writer matches our reader too
+    ros_node.wait_matched(src.cmd_sub, 30, procs=lambda: ros_procs.check_alive(proc))
+    ros_node.spin_for(0.5)  # and the damper's side of each match (DDS matches each side on its own)
     return src, proc
 
 
