@@ -46,9 +46,7 @@ def make_node(options):
             self.device = str(self.declare_parameter('device', options.device).value)
             self.scale = float(self.declare_parameter('scale', options.scale).value)
             self.period = int(self.declare_parameter('period', options.period).value)
-            # It answers *every* state: a backlog after a stall of its process (0.23 s was
-            # seen on this 2-core machine) is answered, not overwritten in a short history.
-            qos = QoSProfile(depth=1000, reliability=ReliabilityPolicy.RELIABLE,
+            qos = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE,
                              history=HistoryPolicy.KEEP_LAST)
             self.pub = self.create_publisher(UpfcCommand, '/upfc/command', qos)
             self.create_subscription(GridState, '/grid/state', self.on_state, qos)
