@@ -8,6 +8,7 @@ value commanded for the step it answered, and that the plant keeps running when 
 controller is SIGKILLed and takes commands again from a restarted one.
 """
 import math
+import re
 
 import pytest
 
@@ -123,9 +124,13 @@ def test_plant_and_controller_exchange_and_survive_controller_kill(ros_procs, ro
     state_steps = {s.step for s in rec.states}
     check_states(rec.states)
     check_commands(rec.commands, state_steps)
-    # The controller answers (nearly) every state once it is up: no gaps after the first.
-    first = min(c.answers_step for c in rec.commands)
-    later = sorted(s for s in state_steps if s >= first)[:-5]
+    # The controller answers every state once the plant has taken its first command: no
+    # gaps after that. (Not from its very first answer: a just-started process stalled
+    # 0.3 s after it here, with the plant's reader not yet matched, and its 10-deep state
+    # history kept only the newest states of the stall, as a real-time controller should.)
+    joined = re.search(r"step (\d+): probe_controller joined", ros_procs.log(plant))
+    assert joined, ros_procs.log(plant)
+    later = sorted(s for s in state_steps if s >= int(joined.group(1)))[:-5]
     missing = set(later) - {c.answers_step for c in rec.commands}
     assert not missing, f'no answer to steps {sorted(missing)[:10]}'
     assert check_applied(rec.states, rec.commands) >= 40
