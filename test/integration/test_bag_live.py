@@ -194,9 +194,14 @@ def _replay_into_a_recorder(bag, out, rate: float):
 @pytest.mark.parametrize("rate", [1.0, 10.0])
 def test_replay_then_record_gives_the_same_payloads_in_order(live, tmp_path, rate):
     src, again, _ = _replay_into_a_recorder(live["bag"], tmp_path, rate)
-    wall = (again.end_ns - again.start_ns) / 1e9
+    # Paced, not flooded: the replay's own send times (publish_time, the DDS source
+    # stamp) span the recorded time / rate. Not the receive times: a sample lost in
+    # transit under load is repaired at the next DDS heartbeat, and once the re-recorded
+    # bag's receive times spanned 3.0 s instead of 0.2 s.
+    states = again.select(REPLAYED[0])
+    sent = (states[-1].publish_time - states[0].publish_time) / 1e9
     recorded = (src.select(REPLAYED[0])[-1].log_time - src.select(REPLAYED[0])[0].log_time) / 1e9
-    assert wall == pytest.approx(recorded / rate, rel=0.5, abs=0.3)   # paced, not flooded
+    assert sent == pytest.approx(recorded / rate, rel=0.2, abs=0.1), (sent, recorded)
 
 
 def test_a_flooded_recorder_holds_the_replay_back_and_loses_nothing(live, tmp_path):

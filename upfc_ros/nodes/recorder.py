@@ -18,7 +18,8 @@ loses none). The publishers are never blocked by it: the graph's writers keep la
 recorder further behind than a writer's depth loses the oldest samples, counted below.
 A message's log time is its DDS reception time, but never earlier than that of the
 publisher's message before it. DDS stamps a sample when its datagram arrives: a sample
-lost in transit and resent arrives 10-20 ms after its successors were stamped, and DDS
+lost in transit and resent arrives 10-20 ms (under load up to 3 s: the next heartbeat)
+after its successors were stamped, and DDS
 delivers them in order after it, so their own stamps would put them before it in every
 reader's log-time order (measured at ``--rate 1000``: 3 such inversions per 1000 states).
 Drops are counted per publisher from the DDS publication sequence numbers: a gap
