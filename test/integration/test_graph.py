@@ -298,15 +298,19 @@ def _lockstep_run(ros_procs, ros_node, tmp_path, tag: str, rogue: bool):
         # (discovery on two loaded cores, measured: up to 2 s): until it has, samples are
         # lost, and every command would arrive stale anyway. Probe with a command rejected
         # at any time (it answers a step far ahead) until the plant logs it, then take
-        # the number of probes it counted from a diagnostics message sent after the last.
+        # the number of probes it counted from a diagnostics message the plant sent 500
+        # steps after the last probe. (Not the second to arrive after it: this test's
+        # diagnostics reader can match late too, and then older messages, counting no
+        # probe, arrive together.)
         probe = _bad_commands(10**9)[0][1]
         deadline = time.monotonic() + 30
         while "rejected command from 'rogue'" not in ros_procs.log(plant):
             assert time.monotonic() < deadline, "the plant never took the probe in"
             pub.publish(probe)
             ros_node.spin_for(0.1)
-        n = len(lis.diags)
-        ros_node.spin_until(lambda: len(lis.diags) >= n + 2, 10, "two diagnostics after the probes")
+        last_probe = lis.last_step
+        ros_node.spin_until(lambda: lis.diags and lis.diags[-1].step > last_probe + 500, 10,
+                            "a diagnostics message 500 steps after the last probe")
         probes = lis.diags[-1].rejected_commands
         start = max(lis.last_step, 300)  # a "step from the past" answers start - 200
         assert start < 4400, "the plant took the probe in too late for the bursts"
