@@ -233,7 +233,11 @@ def test_killed_controllers_hold_then_fail_safe_and_restart_bumplessly(ros_procs
         ros_node.spin_until(lambda: lis.last_step >= first + 50, 10, "50 steps more", alive)
         steps, v = lis.series(field)
         k = np.flatnonzero(steps >= first)[0]
-        assert abs(v[k + 5] - cmd0[0, col]) < 1e-3  # no bump: resumed from the applied value
+        # no bump: resumed from the applied value. 5 steps on, the control law has moved it
+        # by 1e-7-3e-5 here, and once by 1.3e-3 in a repeat run of the suite (real time on
+        # a noisy machine; the cause not isolated). A bump is the killed controller's
+        # offset, 1.2e-2-1.7e-2 of m_sr.
+        assert abs(v[k + 5] - cmd0[0, col]) < 3e-3
     diag = lis.diags[-1]
     assert diag.step > 3000 and diag.overruns <= diag.steps
     assert ros_procs.stop(plant) == 0
