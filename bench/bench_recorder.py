@@ -21,7 +21,7 @@ from pathlib import Path
 
 from upfc_ros.bag.analysis import trajectory_from_bag
 from upfc_ros.bag.reader import open_bag
-from upfc_ros.bag.record_run import Processes, wait_for_log
+from upfc_ros.bag.record_run import Processes, replay_into_recorder, wait_for_log
 
 REPO = Path(__file__).resolve().parents[1]
 FLOOD_BAG = REPO / "bags" / "two_machine_hybrid"
@@ -62,16 +62,7 @@ def one_run(root: Path, duration: float) -> dict:
 def flood_run(root: Path, rate: float, recorder_args: list[str]) -> dict:
     """Replay FLOOD_BAG at ``rate`` into a recorder started with ``recorder_args``; the
     messages lost and those out of order (per topic, against the bag's own order)."""
-    procs = Processes(root / "logs")
-    try:
-        procs.start("recorder", "recorder", "--output", str(root / "again"), "--topics", *FLOOD_TOPICS,
-                    *recorder_args)
-        wait_for_log(procs, "recorder", "recording into", 30.0)
-        procs.start("replay", "replay", str(FLOOD_BAG), "--rate", str(rate), "--topics", *FLOOD_TOPICS)
-        procs.procs["replay"].wait(120)
-        procs.signal("recorder")
-    finally:
-        procs.stop_all()
+    replay_into_recorder(FLOOD_BAG, root, rate, FLOOD_TOPICS, tuple(recorder_args), timeout=120.0)
     src, again = open_bag(FLOOD_BAG), open_bag(root / "again")
     lost = disordered = 0
     for t in FLOOD_TOPICS:

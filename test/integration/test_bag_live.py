@@ -8,14 +8,12 @@ processes on DDS (:func:`upfc_ros.bag.record_run.record_scenario`).
 from __future__ import annotations
 
 import json
-import signal
-import time
 
 import numpy as np
 import pytest
 
 from upfc_ros.bag.reader import open_bag
-from upfc_ros.bag.record_run import Processes, record_scenario, wait_for_log
+from upfc_ros.bag.record_run import record_scenario, replay_into_recorder
 from upfc_ros.bag.typedefs import message_definition, type_hash
 
 pytestmark = pytest.mark.ros
@@ -169,19 +167,9 @@ def test_analyze_prints_text_with_units_json_and_a_plot(live, tmp_path, capsys):
 def _replay_into_a_recorder(bag, out, rate: float):
     """Replay ``bag``'s REPLAYED topics at ``rate`` into a fresh recorder; the two bags and
     the recorder's log."""
-    procs = Processes(out / "logs")
-    try:
-        procs.start("recorder", "recorder", "--output", str(out / "again"), "--topics", *REPLAYED)
-        wait_for_log(procs, "recorder", "recording into", 30.0)
-        procs.start("replay", "replay", str(bag), "--rate", str(rate), "--topics", *REPLAYED)
-        deadline = time.monotonic() + 60
-        while procs.procs["replay"].poll() is None:
-            assert time.monotonic() < deadline, procs.log("replay")
-            time.sleep(0.1)
-        assert procs.procs["replay"].returncode == 0, procs.log("replay")
-        assert procs.signal("recorder", signal.SIGINT) == 0, procs.log("recorder")
-    finally:
-        procs.stop_all()
+    replayed, recorded, procs = replay_into_recorder(bag, out, rate, REPLAYED)
+    assert replayed == 0, procs.log("replay")
+    assert recorded == 0, procs.log("recorder")
     src, again = open_bag(bag), open_bag(out / "again")
     for topic in REPLAYED:
         sent = [m.data for m in src.select(topic)]

@@ -22,3 +22,12 @@ def test_an_out_of_range_rt_priority_option_is_refused_with_the_range(parser, ca
         parser.parse_args(["--rt-priority", "200"])
     assert "argument --rt-priority: rt_priority must be 0 (normal scheduling) or a SCHED_FIFO priority 1-99, " \
            "not '200'" in capsys.readouterr().err
+
+
+def test_the_recorder_refuses_a_negative_depth_and_names_the_fix():
+    import argparse
+    from upfc_ros.nodes.recorder import _depth
+    assert _depth("0") == 0 and _depth("1000") == 1000
+    for bad in ("-1", "lots"):
+        with pytest.raises(argparse.ArgumentTypeError, match="must be 0 \\(keep all\\) or a positive number"):
+            _depth(bad)

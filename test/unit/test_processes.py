@@ -40,3 +40,4 @@ def test_waiting_for_a_line_from_a_process_that_exits_names_the_log_and_shows_it
     text = str(err.value)
     assert "recorder did not log 'recording into' (exited with status 2)" in text
     assert str(log) in text and "no space" in text
+

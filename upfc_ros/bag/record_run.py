@@ -126,3 +126,23 @@ def record_scenario(scenario: str, bagdir: Path, duration: float, decimation: in
     finally:
         procs.stop_all()
     return procs
+
+
+def replay_into_recorder(bag: Path, out: Path, rate: float, topics: list[str],
+                         recorder_args: tuple[str, ...] = (), timeout: float = 60.0) -> tuple[int, int, Processes]:
+    """Replay ``topics`` of ``bag`` at ``rate`` into a fresh recorder writing ``out/again``
+    (started first, so it misses nothing); stop the recorder once the replay has ended.
+    The replay's and the recorder's exit statuses and the (stopped) processes, whose
+    logs stay in ``out/logs``."""
+    procs = Processes(Path(out) / "logs")
+    try:
+        procs.start("recorder", "recorder", "--output", str(Path(out) / "again"), "--topics", *topics,
+                    *recorder_args)
+        wait_for_log(procs, "recorder", "recording into", 30.0)
+        procs.start("replay", "replay", str(bag), "--rate", str(rate), "--topics", *topics)
+        replayed = procs.signal("replay", 0, timeout)  # signal 0: wait; SIGKILL after the timeout
+        recorded = procs.signal("recorder", signal.SIGINT)
+    finally:
+        procs.stop_all()
+    return replayed, recorded, procs
+

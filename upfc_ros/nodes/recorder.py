@@ -19,9 +19,9 @@ recorder further behind than a writer's depth loses the oldest samples, counted 
 A message's log time is its DDS reception time, but never earlier than that of the
 publisher's message before it. DDS stamps a sample when its datagram arrives: a sample
 lost in transit and resent arrives 10-20 ms (under load up to 3 s: the next heartbeat)
-after its successors were stamped, and DDS
-delivers them in order after it, so their own stamps would put them before it in every
-reader's log-time order (measured at ``--rate 1000``: 3 such inversions per 1000 states).
+after its successors were stamped, and DDS delivers them in order after it, so their own
+stamps would put them before it in every reader's log-time order (measured at
+``--rate 1000``: 3 such inversions per 1000 states).
 Drops are counted per publisher from the DDS publication sequence numbers: a gap
 between two messages received from one publisher is a message the recorder missed.
 A line with messages written and dropped is logged every ``--report-period`` s and
@@ -37,6 +37,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+from collections import Counter
 import re
 import sys
 import time
@@ -83,10 +84,21 @@ def build_parser() -> argparse.ArgumentParser:
                    help="log messages written/dropped every S seconds (default 5)")
     p.add_argument("--min-free", type=float, default=64.0, metavar="MB",
                    help="refuse to start with less free disk space than this (MB, default 64)")
-    p.add_argument("--depth", type=int, default=0, metavar="N",
-                   help="subscription history: 0 keeps all (default: a recorder that falls behind "
-                        "holds the publishers back instead of losing messages), N keeps the last N")
+    p.add_argument("--depth", type=_depth, default=0, metavar="N",
+                   help="subscription history: 0 keeps all (default: what a recorder that falls "
+                        "behind has not taken is resent, not overwritten), N > 0 keeps the last N")
     return p
+
+
+def _depth(text: str) -> int:
+    """``--depth``: 0 (keep all) or a positive history depth."""
+    try:
+        n = int(text)
+    except ValueError:
+        n = -1
+    if n < 0:
+        raise argparse.ArgumentTypeError(f"must be 0 (keep all) or a positive number of messages, not {text!r}")
+    return n
 
 
 def message_class(type_name: str):
@@ -138,9 +150,8 @@ def make_node(o: argparse.Namespace, writer):
             super().__init__("recorder")
             self.writer = writer
             self.subs: dict[str, tuple[str, object, bool]] = {}  # topic -> (type, sub, reliable)
-            self.last_seq: dict[bytes, int] = {}    # publisher GID -> its last sequence number
-            self.last_time: dict[bytes, int] = {}   # publisher GID -> its last log time (ns)
-            self.dropped: dict[str, int] = {}       # topic -> messages missed (sequence gaps)
+            self.last: dict[bytes, tuple[int, int]] = {}  # publisher GID -> (sequence number, log time ns)
+            self.dropped: Counter[str] = Counter()         # topic -> messages missed (sequence gaps)
             self.write_errors = 0
             self.failed: str = ""
             self.started = time.monotonic()
@@ -210,18 +221,17 @@ def make_node(o: argparse.Namespace, writer):
         def on_message(self, topic: str, data: bytes, info: dict) -> None:
             try:
                 if self.failed:
-                    self._drop(topic, 1)
+                    self.dropped[topic] += 1
                     return
                 if topic not in self.writer.topics:
                     self._declare(topic)
                 gid = bytes(info["publisher_gid"]["data"])
                 seq = int(info["publication_sequence_number"] or 0)
-                last = self.last_seq.get(gid)
-                if last is not None and seq > last + 1:
-                    self._drop(topic, seq - last - 1)
-                self.last_seq[gid] = max(seq, last or 0)
-                log_time = max(int(info["received_timestamp"]), self.last_time.get(gid, 0))
-                self.last_time[gid] = log_time
+                last_seq, last_time = self.last.get(gid, (None, 0))
+                if last_seq is not None and seq > last_seq + 1:
+                    self.dropped[topic] += seq - last_seq - 1
+                log_time = max(int(info["received_timestamp"]), last_time)
+                self.last[gid] = (max(seq, last_seq or 0), log_time)
                 self.writer.write(topic, data, log_time, int(info["source_timestamp"]), seq)
             except OSError as exc:
                 self.failed = f"writing {self.writer.current_path} failed: {exc.strerror}"
@@ -230,9 +240,6 @@ def make_node(o: argparse.Namespace, writer):
                 self.write_errors += 1
                 self.get_logger().error(f"{topic}: message not written: {exc!r}",
                                         throttle_duration_sec=1.0)
-
-        def _drop(self, topic: str, n: int) -> None:
-            self.dropped[topic] = self.dropped.get(topic, 0) + n
 
         def drain(self) -> int:
             """Take every message waiting in every subscription (no executor overhead per
