@@ -41,6 +41,6 @@ objective:
   first_swing_deg: {weight: 1.0, scale: 10.0}   # |first swing| of delta12
   peak_m_sr: {weight: 1.0, scale: 0.1}          # largest |m_SR| change
 duration: 5.0
-budget: 30   # 5 generations of 6. One evaluation = 12 runs of 5 s = 164 s of one idle core
-             # (measured 2026-12-20): 82 core-min; with --processes 2 on 2 free cores, 41 min
+budget: 48   # 8 generations of 6. One evaluation = 12 runs of 5 s, about 45 s of one idle core
+             # (measured 2026-12-20 04:18, idle machine); with --processes 2, about 18 min
 seed: 1

@@ -9,10 +9,15 @@ description: >-
 scenario: two_machine_hybrid
 controller: damper
 starts: {damper: 0.0}
+# Rates of the error dynamics [x1, z1, z2] (docs/controllers.md), 1/s; the box of
+# backstepping_two_machine (limits stated there), with KS down to 0.5 1/s: the
+# 12-evaluation optimum of the first box, [10, 300], sat at its lower bound (10.003).
 parameters:
-  Kd: [0.05, 5.0]     # 1/s
-  KT: [0.05, 10.0]    # 1/s
-  KS: [10.0, 300.0]   # 1/s
+  Kd: [0.05, 20.0]    # 1/s
+  KT: [0.05, 20.0]    # 1/s
+  KS: [0.5, 1000.0]   # 1/s
+x0: nonlinear_two_machine_t0   # the previous optimum is one member of the first population
+popsize: 2                     # candidates a generation per tuned parameter
 preset: nonlinear_two_machine_t0
 operating_points: {machine: G1, p: [0.2, 0.5, 1.0, 1.2]}
 faults:
@@ -33,5 +38,5 @@ objective:
   first_swing_deg: {weight: 1.0, scale: 10.0}   # |first swing| of delta12
   peak_m_sr: {weight: 1.0, scale: 0.1}          # largest |m_SR| change
 duration: 5.0
-budget: 12
+budget: 36   # 6 generations of 6 (12 runs of 5 s each, about 45 s of one idle core)
 seed: 1

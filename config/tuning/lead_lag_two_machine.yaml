@@ -8,9 +8,15 @@ controller: damper
 base_preset: hand_tuned_two_machine
 parameters:
   K: [-40.0, 0.0]     # pu m_SR per pu speed (negative damps on two_machine, docs/controllers.md)
-  Tw: [1.0, 10.0]     # s
   T1: [0.01, 2.0]     # s (widened from 1 s: the 16-evaluation optimum sat at 0.91)
   T2: [0.01, 2.0]     # s; corners 1/(2 pi T) from 0.08 Hz up: the lead stays a lead about the 1 Hz swing
+# The washout is held, not tuned: on the w1 - w2 input (zero at every equilibrium) it only
+# has to pass the 1 Hz swing, and any Tw above a few seconds does (gain at 1 Hz 0.9993 at
+# Tw = 4.4 s, 0.9999 at 10 s). The cost is flat in it: the DE run with Tw in [1, 10] s
+# (2026-12-20, 48 evaluations; nonlinear_two_machine_tw_tuned.history.csv beside the preset)
+# ended at Tw = 9.97 s, its ten best candidates spanning Tw
+# 4.4-10 s within 4 % of cost. 10 s, the usual PSS washout, is held.
+held: {Tw: 10.0}    # s
 x0: nonlinear_two_machine   # the previous optimum is one member of the first population
 popsize: 2                  # candidates a generation per tuned parameter
 preset: nonlinear_two_machine
@@ -33,6 +39,6 @@ objective:
   first_swing_deg: {weight: 1.0, scale: 10.0}   # |first swing| of delta12
   peak_m_sr: {weight: 1.0, scale: 0.1}          # largest |m_SR| change
 duration: 5.0
-budget: 40   # 5 generations of 8. One evaluation = 12 runs of 5 s = 103 s of one idle core
-             # (measured 2026-12-20): 69 core-min; with --processes 2 on 2 free cores, 35 min
+budget: 48   # 8 generations of 6. One evaluation = 12 runs of 5 s, about 28 s of one idle core
+             # (measured 2026-12-20, idle machine); with --processes 2, about 11 min
 seed: 1

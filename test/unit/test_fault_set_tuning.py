@@ -17,7 +17,7 @@ import dataclasses
 from upfc_ros.control.fault_set_tuning import (POPSIZE, FaultSetObjective, at_bounds, evaluate_population,
                                                first_swing_injection, history_path, load_spec, member_metrics,
                                                member_scenario, pareto_front, parse_spec, read_history,
-                                               set_metrics, tune_fault_set, write_preset)
+                                               set_metrics, tune_fault_set, write_preset, FaultSetResult)
 from upfc_ros.control.presets import load_preset, preset_path
 from upfc_ros.config import ConfigError
 from upfc_ros.grid.simulator import Simulator
@@ -48,6 +48,10 @@ def _write(tmp_path, data, name="spec.yaml"):
     ({"x0": "default"}, "x0", "Kd = 0.1, outside parameters.Kd [0.5, 3]"),
     ({"x0": "no_such"}, "x0", "no usable backstepping_damper preset 'no_such'"),
     ({"popsize": 0}, "popsize", "integer >= 1"),
+    ({"held": {"Kd": 1.0}}, "held.Kd", "both tuned (parameters.Kd) and held; keep one"),
+    ({"held": {"K_s": 1.0}}, "held.K_s", "allowed: Kd, KT, KS"),
+    ({"held": {"KS": "fast"}}, "held.KS", "expected a finite number"),
+    ({"held": [1.0]}, "held", "expected a mapping NAME: VALUE"),
 ])
 def test_bad_spec_names_file_key_and_fix(tmp_path, capsys, change, key, fix):
     path = _write(tmp_path, {**TINY, **change})
@@ -82,6 +86,19 @@ def test_member_scenario_sets_the_operating_point_and_starts_at_clearing():
     lay = sim.layout
     d12 = math.degrees(sim.x0[lay.delta][0] - sim.x0[lay.delta][1])
     assert d12 == pytest.approx(46.15, abs=0.01)  # docs/controllers.md: delta12_0 at P1 = 1.2
+
+
+def test_held_parameters_reach_every_member_and_the_written_preset(tmp_path):
+    """``held``: the lead-lag spec holds the washout (config/tuning/lead_lag_two_machine.yaml)."""
+    spec = load_spec("lead_lag_two_machine")
+    assert "Tw" not in spec.ranges
+    damper = next(c for c in member_scenario(spec, spec.faults[0], 0.5, {"K": -4.0}).controllers if c.name == "damper")
+    assert damper.params["Tw"] == 10.0 and damper.params["K"] == -4.0
+    res = FaultSetResult(spec=spec, params={"K": -4.0, "T1": 0.5, "T2": 0.2}, cost=1.0, evaluations=1,
+                         baseline_cost=float("nan"), baseline_rows=None,
+                         rows=[{"settling_s": 1.0, "first_swing_deg": 1.0, "peak_m_sr": 0.1, "lost": 0.0}])
+    written = yaml.safe_load(write_preset(res, tmp_path / "ll.yaml").read_text())
+    assert written["Tw"] == 10.0 and written["K"] == -4.0 and written["TD"] == 0.01  # TD: the base preset's
 
 
 def test_population_goes_through_the_mapper():

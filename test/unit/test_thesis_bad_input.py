@@ -43,10 +43,10 @@ def test_a_pid_gain_matrix_of_the_wrong_shape_stops_simulate_and_launch(tmp_path
     assert not any((tmp_path / "tmp").iterdir()) and not (tmp_path / "out").exists()  # nothing started
 
 
-@pytest.mark.parametrize("rng, fix", [([1.0, 1.0], "empty range [1, 1]; give LO < HI, or hold the value in the "
-                                                   "scenario's params instead of tuning it"),
-                                      ([2, 1], "empty range [2, 1]; give LO < HI, or hold the value in the "
-                                               "scenario's params instead of tuning it"),
+@pytest.mark.parametrize("rng, fix", [([1.0, 1.0], "empty range [1, 1]; give LO < HI, or hold the value "
+                                                   "(held: {{{name}: VALUE}}) instead of tuning it"),
+                                      ([2, 1], "empty range [2, 1]; give LO < HI, or hold the value "
+                                               "(held: {{{name}: VALUE}}) instead of tuning it"),
                                       ([], "expected a range [LO, HI], got []")],
                          ids=["lo=hi", "lo>hi", "no bounds"])
 def test_an_empty_range_in_a_tuning_spec_stops_tune(tmp_path, capsys, rng, fix):
@@ -58,7 +58,7 @@ def test_an_empty_range_in_a_tuning_spec_stops_tune(tmp_path, capsys, rng, fix):
         f = tmp_path / src.name
         f.write_text(yaml.safe_dump(spec))
         assert main(["tune", "--spec", str(f), "--no-progress"]) == 2
-        assert _one_line(capsys) == f"upfc-ros tune: {f}: parameters.{name}: {fix}\n"
+        assert _one_line(capsys) == f"upfc-ros tune: {f}: parameters.{name}: {fix.format(name=name)}\n"
         assert capsys.readouterr().out == ""  # stopped before the set-up line and any run
 
 

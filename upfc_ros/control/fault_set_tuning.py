@@ -22,6 +22,7 @@ The spec is a YAML file (``config/tuning/*.yaml``)::
     controller: damper               # the scenario entry (by name) whose params are tuned
     base_preset: default             # optional: that entry's preset (else the scenario's)
     parameters: {Kd: [0.05, 5.0], KT: [0.1, 10.0], KS: [10.0, 300.0]}
+    held: {}                         # optional: parameters held at a value (not tuned), over the preset
     starts: {damper: clearing}       # optional start times (s), or each fault's clearing
     duration: 6.0                    # s per run
     operating_points: {machine: G1, p: [0.2, 0.5, 1.0, 1.2]}
@@ -72,7 +73,7 @@ PENALTY = 1e3  # cost of a run that diverged or lost synchronism
 POPSIZE = 4  # DE population per tuned parameter: the runs are expensive, the budget coarse
 _TOP = {"name", "description", "scenario", "controller", "parameters", "starts",
         "duration", "operating_points", "faults", "objective", "budget", "seed", "preset", "angle", "base_preset",
-        "popsize", "x0"}
+        "popsize", "x0", "held"}
 
 Mapper = Callable[[Callable[[Any], float], Iterable[Any]], Iterable[float]]
 
@@ -155,8 +156,23 @@ def parse_spec(data: Any, src: str = "<dict>") -> TuningSpec:
         lo, hi = number(src, key, r[0], finite=True), number(src, key, r[1], finite=True)
         if not lo < hi:
             raise ConfigError(src, key, f"empty range [{lo:g}, {hi:g}]; give LO < HI, or hold the value "
-                                      f"in the scenario's params instead of tuning it")
+                                      f"(held: {{{k}: VALUE}}) instead of tuning it")
         ranges[str(k)] = (lo, hi)
+    held_raw = data.get("held") or {}
+    if not isinstance(held_raw, Mapping):
+        raise ConfigError(src, "held", "expected a mapping NAME: VALUE of parameters held (not tuned)")
+    held: dict[str, float] = {}
+    for k, v in held_raw.items():
+        key = f"held.{k}"
+        if k not in CONTROLLER_TYPES[ctype].parameters:
+            raise ConfigError(src, key, f"unknown parameter for {ctype}; allowed: {', '.join(CONTROLLER_TYPES[ctype].parameters)}")
+        if k in ranges:
+            raise ConfigError(src, key, f"{k} is both tuned (parameters.{k}) and held; keep one")
+        held[str(k)] = number(src, key, v, finite=True)
+    if held:  # every member, the baseline and the written preset see the held values
+        entry = next(c for c in sc.controllers if c.name == ctrl)
+        entry = dataclasses.replace(entry, params={**entry.params, **held})
+        sc = dataclasses.replace(sc, controllers=tuple(entry if c.name == ctrl else c for c in sc.controllers))
     starts_raw = data.get("starts") or {}
     if not isinstance(starts_raw, Mapping):
         raise ConfigError(src, "starts", "expected a mapping ENTRY: TIME (s) or ENTRY: clearing")
