@@ -132,7 +132,9 @@ class BackstepperDamper(Controller):
         self.psi3_hat = psi3
         self.model.mp[self.i, K_.MP_XD] = self.model.mp[self.i, K_.MP_XDP] + psi3
 
-    def _with_u(self, cmd: np.ndarray, u: float) -> np.ndarray:
+    def command_with(self, cmd: np.ndarray, u: float) -> np.ndarray:
+        """A copy of ``cmd`` with the damper's channel at the integrated input ``u``
+        (signed along ``phi_SR0`` for ``m_SR``)."""
         c = cmd.copy()
         if self.input == "m_sr":
             c[self.j, 2], c[self.j, 3] = signed_to_command(u, self.phi0, self.phi0)
@@ -185,13 +187,13 @@ class BackstepperDamper(Controller):
         out = self._output()
         x, cmd = self.model.state_from_snapshot(measurement)
         self._u0 = self.model.phase_guess(measurement)
-        cmd = self._with_u(cmd, self.u)
+        cmd = self.command_with(cmd, self.u)
         x1, x2, x3 = self.states(measurement)
         pm1 = float(measurement.pm[self.i])
         psi = self.psi2_hat
         z1, z2 = self._z(x1, x2, x3, pm1, psi)
-        l3 = (self._x3_model(x, self._with_u(cmd, self.u + self.h_u))
-              - self._x3_model(x, self._with_u(cmd, self.u - self.h_u))) / (2.0 * self.h_u)
+        l3 = (self._x3_model(x, self.command_with(cmd, self.u + self.h_u))
+              - self._x3_model(x, self.command_with(cmd, self.u - self.h_u))) / (2.0 * self.h_u)
         fx = self.model.f(x, cmd, self._u0)
         f_t = (self._x3_model(x + self.h_t * fx, cmd) - self._x3_model(x - self.h_t * fx, cmd)) / (2.0 * self.h_t)
         dx2 = self.K * (pm1 - x3) + psi * x2

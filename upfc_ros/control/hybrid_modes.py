@@ -37,7 +37,7 @@ from .backstepping import BackstepperDamper
 from .registry import build_entries
 from .regulator import AcDcRegulator
 from ..grid import kernel as K
-from ..grid.linear import EM_MIN_PARTICIPATION, LinearSystem, Mode, ModeSet
+from ..grid.linear import EM_MIN_PARTICIPATION, LinearSystem, Mode, ModeSet, jacobian, rotor_positions
 from ..grid.simulator import Simulator
 from ..scenario import Scenario
 
@@ -71,7 +71,7 @@ def hybrid_linearise(sc: Scenario, h_rel: float = H_REL) -> LinearSystem:
         x = x0.copy()
         x[idx] = xx[:idx.size]
         z, u = xx[idx.size:idx.size + 2], float(xx[-1])
-        cmd = dmp._with_u(c0, u)
+        cmd = dmp.command_with(c0, u)
         for _ in range(FIXED_POINT_MAX):
             sim.x, sim.cmd = x.copy(), cmd.copy()
             snap = sim.snapshot()
@@ -89,21 +89,14 @@ def hybrid_linearise(sc: Scenario, h_rel: float = H_REL) -> LinearSystem:
         return np.concatenate([sim.f(x, cmd)[idx], e, [dmp.last["r3"]]])
 
     xe = np.concatenate([x0[idx], np.zeros(2), [dmp.u]])
-    n = xe.size
-    a = np.empty((n, n))
-    for k in range(n):
-        h = h_rel * max(1.0, abs(xe[k]))
-        step = np.zeros(n)
-        step[k] = h
-        a[:, k] = (field(xe + step) - field(xe - step)) / (2.0 * h)
+    a = jacobian(field, xe, h_rel)
     names = lay.names(sim.machine_names, sim.upfc_names)
     states = tuple(names[k] for k in idx) + (f"{reg.name}.int_ev", f"{reg.name}.int_edc", f"{dmp.name}.u")
-    pos = {int(k): i for i, k in enumerate(idx)}
+    angles, speeds = rotor_positions(lay, idx)
+    n = xe.size
     return LinearSystem(
         a=a, b=np.zeros((n, 0)), c=np.zeros((0, n)), d=np.zeros((0, 0)), states=states, inputs=(), outputs=(),
-        machines=tuple(sim.machine_names),
-        angle_states=tuple(pos[k] for k in range(lay.delta.start, lay.delta.stop)),
-        speed_states=tuple(pos[k] for k in range(lay.w.start, lay.w.stop)),
+        machines=tuple(sim.machine_names), angle_states=angles, speed_states=speeds,
         reference_free=not any(g.model == "infinite" for g in sc.case.generators),
         f0_hz=sc.case.f0_hz, case_name=sc.case.name, operating_point={"x0": x0, "cmd": c0})
 

@@ -51,13 +51,14 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
-from typing import Sequence
+from typing import Callable, Sequence
 
 import numpy as np
 import scipy.linalg
 
 from . import kernel as K
 from .case import Case, load_case
+from .model import StateLayout
 from .simulator import Simulator
 
 H_REL = 1e-5  # relative central-difference step (see the module docstring)
@@ -134,42 +135,47 @@ def linearise(case: Case | str | Simulator, cmd: np.ndarray | None = None,
     out_names = ([f"w[{m}]" for m in sim.machine_names]
                  + ([f"delta12[{sim.machine_names[0]}-{sim.machine_names[1]}]"] if lay.nm >= 2 else [])
                  + [f"v[{u.bus}]" for u in sim.case.upfcs] + [f"vdc[{u}]" for u in sim.upfc_names])
-    nu = len(sim.upfc_names)
+    nu, nx = len(sim.upfc_names), idx.size
 
-    def columns(perturb, count, scale):
-        fa, ya = [], []
-        for j in range(count):
-            h = h_rel * max(1.0, abs(scale[j]))
-            xp, up_ = perturb(j, h)
-            xm, um = perturb(j, -h)
-            fa.append((sim.f(xp, up_) - sim.f(xm, um))[idx] / (2 * h))
-            ya.append((_outputs(sim, xp, up_) - _outputs(sim, xm, um)) / (2 * h))
-        return np.array(fa).T, np.array(ya).T
-
-    def state_step(j, h):
+    def field_and_outputs(z: np.ndarray) -> np.ndarray:
         x = x0.copy()
-        x[idx[j]] += h
-        return x, u0
+        x[idx] = z[:nx]
+        u = z[nx:].reshape(u0.shape)
+        return np.concatenate([sim.f(x, u)[idx], _outputs(sim, x, u)])
 
-    def input_step(j, h):
-        u = u0.copy()
-        u.flat[j] += h
-        return x0, u
-
-    a, c = columns(state_step, idx.size, x0[idx])
-    b, d = columns(input_step, 4 * nu, u0.ravel())
-    pos = {int(k): i for i, k in enumerate(idx)}
+    jac = jacobian(field_and_outputs, np.concatenate([x0[idx], u0.ravel()]), h_rel)
+    angles, speeds = rotor_positions(lay, idx)
     return LinearSystem(
-        a=a, b=b.reshape(idx.size, 4 * nu), c=c, d=d.reshape(len(out_names), 4 * nu),
+        a=jac[:nx, :nx], b=jac[:nx, nx:], c=jac[nx:, :nx], d=jac[nx:, nx:],
         states=tuple(names[k] for k in idx),
         inputs=tuple(f"{ch}[{u}]" for u in sim.upfc_names for ch in K.CHANNELS),
         outputs=tuple(out_names), machines=tuple(sim.machine_names),
-        angle_states=tuple(pos[k] for k in range(lay.delta.start, lay.delta.stop)),
-        speed_states=tuple(pos[k] for k in range(lay.w.start, lay.w.stop)),
+        angle_states=angles, speed_states=speeds,
         reference_free=not any(g.model == "infinite" for g in sim.case.generators),
         f0_hz=sim.case.f0_hz, case_name=sim.case.name,
         operating_point={"x0": x0, "cmd": u0},
     )
+
+
+def jacobian(fun: Callable[[np.ndarray], np.ndarray], z0: np.ndarray, h_rel: float) -> np.ndarray:
+    """``d fun / dz`` at ``z0`` by central differences, column ``k`` with the step
+    ``h_k = h_rel * max(1, |z0_k|)`` (module docstring): the one differentiation of
+    :func:`linearise` and of the closed-loop fields (:mod:`upfc_ros.control.hybrid_modes`)."""
+    cols = []
+    for k in range(z0.size):
+        h = h_rel * max(1.0, abs(float(z0[k])))
+        step = np.zeros(z0.size)
+        step[k] = h
+        cols.append((fun(z0 + step) - fun(z0 - step)) / (2.0 * h))
+    return np.array(cols).T
+
+
+def rotor_positions(lay: StateLayout, idx: np.ndarray) -> tuple[tuple[int, ...], tuple[int, ...]]:
+    """Positions of the rotor angles and speeds among the analysed states ``idx``
+    (:attr:`LinearSystem.angle_states`, :attr:`LinearSystem.speed_states`)."""
+    pos = {int(k): i for i, k in enumerate(idx)}
+    return (tuple(pos[k] for k in range(lay.delta.start, lay.delta.stop)),
+            tuple(pos[k] for k in range(lay.w.start, lay.w.stop)))
 
 
 # --------------------------------------------------------------------------- modes

@@ -117,9 +117,13 @@ class Simulator:
         # what the network solution keeps per topology (stator data never change)
         self.factor = K.network_factor(self.net.a0, self.net.c_fixed, self.net.machine_node, self.mp)
 
-    def _args(self):
+    def _network_args(self):
+        """The arguments of the kernel's network solution after ``(x, cmd)``."""
         n = self.net
-        return (self.case.omega0, *self.factor, n.machine_node, self.mp, self.mi, n.upfc_s, n.upfc_far, self.up)
+        return (*self.factor, n.machine_node, self.mp, self.mi, n.upfc_s, n.upfc_far, self.up)
+
+    def _args(self):
+        return (self.case.omega0, *self._network_args())
 
     def set_command(self, cmd: np.ndarray) -> None:
         """Apply a full command (n_upfc x 4); raises :class:`CommandError` if invalid."""
@@ -146,10 +150,8 @@ class Simulator:
     def electrical_power(self, x: np.ndarray, cmd: np.ndarray, u0: np.ndarray | None = None) -> np.ndarray:
         """Machine electrical powers ``Pe`` (pu) at ``(x, cmd)`` in the current topology
         (network started as in :meth:`f`)."""
-        n = self.net
         u = np.zeros_like(self.uguess) if u0 is None else u0.copy()
-        _, _, mach, _, resid = K.outputs(x, cmd, *self.factor, n.machine_node, self.mp, self.mi,
-                                         n.upfc_s, n.upfc_far, self.up, u)
+        _, _, mach, _, resid = K.outputs(x, cmd, *self._network_args(), u)
         if resid > NEWTON_FAIL:
             raise Diverged(Event(kind="diverged", time=self.t, detail=f"network residual {resid:.3g} at the given state"))
         return mach[:, 0].copy()
@@ -309,8 +311,7 @@ class Simulator:
     def snapshot(self) -> GridSnapshot:
         """The measurable quantities at the current step (``/grid/state``)."""
         n = self.net
-        v, u, mach, dev, _ = K.outputs(self.x, self.cmd, *self.factor, n.machine_node, self.mp, self.mi,
-                                       n.upfc_s, n.upfc_far, self.up, self.uguess.copy())
+        v, u, mach, dev, _ = K.outputs(self.x, self.cmd, *self._network_args(), self.uguess.copy())
         vk = v[0::2] + 1j * v[1::2]
         vb = (n.recover @ vk + n.recover0)[: len(self.bus_names)]
         lay = self.layout
@@ -332,8 +333,7 @@ class Simulator:
     def full_voltages(self) -> np.ndarray:
         """Complex voltage of every node of the full network (buses first)."""
         n = self.net
-        v, _, _, _, _ = K.outputs(self.x, self.cmd, *self.factor, n.machine_node, self.mp, self.mi,
-                                  n.upfc_s, n.upfc_far, self.up, self.uguess.copy())
+        v, _, _, _, _ = K.outputs(self.x, self.cmd, *self._network_args(), self.uguess.copy())
         return n.recover @ (v[0::2] + 1j * v[1::2]) + n.recover0
 
     def branch_flow(self, name: str) -> complex:
