@@ -108,7 +108,9 @@ def test_lockstep_run_reproduces_the_in_process_run(ros_procs, ros_node, tmp_pat
     wait_exit(ros_node, plant, 120, "the lockstep plant to finish")
     log = ros_procs.log(plant)
     assert ("composed: ['regulator', 'estimator', 'damper'] run in this process" in log) == composed
-    assert re.search(r"over 3600 commands", log)  # every controller answered every step (3 x 1200)
+    # each controller answered its sample instants only: the regulator and the estimator
+    # every step (2 x 1200), the damper step 0 (its join, declaring step 650) and 650..1199
+    assert re.search(r"over 2951 commands", log)
     ros_node.spin_until(lambda: lis.last_step >= 1200, 10, "the last state")
     ip = in_process("two_machine_hybrid", duration)
     assert sorted(lis.states) == list(range(1201)) == ip.step.tolist()
