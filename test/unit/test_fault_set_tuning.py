@@ -173,8 +173,8 @@ def _reduced(spec):
 
 
 @pytest.mark.parametrize("name", [*TUNED, pytest.param("backstepping_two_machine_t0", marks=pytest.mark.xfail(
-    strict=True, reason="nonlinear_two_machine_t0 is the 12-evaluation tuning of the first box, not re-tuned "
-                        "(no CPU left): KS = 10.003 sits at the lower bound 10 1/s"))])
+    strict=True, reason="nonlinear_two_machine_t0: every candidate loses F1 at P1 = 1.2 pu (the damper's model "
+                        "has no fault and it acts from t = 0); KS = 4.662 lies in the lower 5 % of [0.5, 1000] 1/s"))])
 def test_no_shipped_preset_sits_at_a_bound_of_its_spec(name):
     spec = load_spec(name)
     preset = load_preset(spec.controller_type, spec.preset)
@@ -185,10 +185,10 @@ def test_no_shipped_preset_sits_at_a_bound_of_its_spec(name):
 # (settling s, |first swing| deg, peak |m_SR|, lost) of each member of the reduced set, measured on the
 # shipped presets: a re-tuned or edited preset, or a changed model, fails here
 SHIPPED = {  # measured 2026-12-20 on the shipped presets (docs/controllers.md, Tuning on the nonlinear fault set)
-    "backstepping_two_machine": [(1.03, 16.1321, 0.11471, 0), (1.04, 27.2258, 0.21241, 0)],
+    "backstepping_two_machine": [(0.92, 15.7367, 0.11634, 0), (0.92, 26.5187, 0.21602, 0)],
     # loses F1 at 1.2 pu: a lost run's swing and |m_SR| are whatever it reached before, not pinned
-    "backstepping_two_machine_t0": [(1.97, 2.9394, 0.20882, 0), (3.5, None, None, 1)],
-    "lead_lag_two_machine": [(3.35, 11.9923, 0.07659, 0), (1.11, 23.3845, 0.12530, 0)],
+    "backstepping_two_machine_t0": [(0.84, 2.0556, 0.23854, 0), (3.5, None, None, 1)],
+    "lead_lag_two_machine": [(2.83, 15.6671, 0.04292, 0), (1.37, 31.6851, 0.07218, 0)],
 }
 
 

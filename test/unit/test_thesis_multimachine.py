@@ -87,16 +87,17 @@ def test_wscc9_hybrid_creep_against_the_lead_lag(studies):
 def test_the_estimator_with_the_tuned_backstepping(studies):
     """Two machines, D1 = 2 pu, 4 s, preset nonlinear_two_machine: psi2_hat is within 10 %
     of -D1/(2 H1) = -0.2 1/s from 0.87 s and ends at -0.2000; the adaptive run settles in
-    0.95 s against the fixed one's 0.96 s, each against its fitted equilibrium (-9.334,
-    -9.355 deg): the estimate moves the swing's aperiodic term from -4.98 to -5.17 1/s."""
+    0.85 s against the fixed one's 0.86 s, each against its fitted equilibrium (-9.201,
+    -9.217 deg). The largest fitted aperiodic terms (-6.20 1/s fixed, -1.37 1/s adaptive)
+    are not the same term: the settling, which moves by 0.01 s, says what the estimate does."""
     s = studies["ch6a_estimator"]
-    t10, end, eq_f, eq_a, ap_f, ap_a, gain = _nums(
-        s.setup, r"from ([\d.]+) s and ends at (-[\d.]+) 1/s.*?fixed (-[\d.]+) deg, adaptive (-[\d.]+) deg.*?moves from "
-                 r"(-[\d.]+) to (-[\d.]+) 1/s and the settling by ([\d.]+) s")
+    t10, end, eq_f, eq_a, gain, ap_f, ap_a = _nums(
+        s.setup, r"from ([\d.]+) s and ends at (-[\d.]+) 1/s.*?fixed (-[\d.]+) deg, adaptive (-[\d.]+) deg.*?"
+                 r"settling moves by ([\d.]+) s.*?term is (-[\d.]+) 1/s without and (-[\d.]+) 1/s with")
     assert t10 == pytest.approx(0.87, abs=0.005) and end == pytest.approx(-0.2, abs=1e-4)
-    assert (eq_f, eq_a) == (pytest.approx(-9.355, abs=1e-3), pytest.approx(-9.334, abs=1e-3))
-    assert (ap_f, ap_a, gain) == (pytest.approx(-4.98, abs=0.005), pytest.approx(-5.17, abs=0.005),
-                                  pytest.approx(0.01, abs=0.005))
+    assert (eq_f, eq_a) == (pytest.approx(-9.217, abs=1e-3), pytest.approx(-9.201, abs=1e-3))
+    assert (gain, ap_f, ap_a) == (pytest.approx(0.01, abs=0.005), pytest.approx(-6.20, abs=0.005),
+                                  pytest.approx(-1.37, abs=0.005))
     first = s.findings[0]
-    assert first.ours == "adaptive 0.95 s, fixed 0.96 s" and first.verdict.kind == "reproduced"
+    assert first.ours == "adaptive 0.85 s, fixed 0.86 s" and first.verdict.kind == "reproduced"
     assert s.figure.exists()

@@ -84,17 +84,17 @@ def test_leadlag_operating_points_quick(ctx):
 
 
 def test_hybrid_operating_points_quick(ctx):
-    """The hybrid (nonlinear_two_machine) settles both within 1.04 s of clearing."""
+    """The hybrid (nonlinear_two_machine) settles both 0.92 s after clearing."""
     s = op.hybrid_operating_points(ctx)
     rows = {(r[0], r[1]): r for r in _cells(s.table)}
-    assert rows[("1", "+0.3")][3:5] == ["+14.61", "1.04 s"]
-    assert rows[("1", "-0.3")][3:5] == ["+12.80", "1.03 s"]
+    assert rows[("1", "+0.3")][3:5] == ["+14.22", "0.92 s"]
+    assert rows[("1", "-0.3")][3:5] == ["+12.47", "0.92 s"]
     stable, leading = s.findings
     assert stable.verdict.kind == "reproduced" and stable.ours == "2 of 2 runs in step"
     assert leading.verdict.kind == "not reproducible" and "P1 = 1 pu the swing is not less damped" in \
         leading.verdict.text
     # the measured cause: the settling times do not move with the operating angle
-    assert "settling spans only 1.03-1.04 s over the 2 runs that settle while delta12_0 spans 31.04 to 61.15 deg" \
+    assert "settling spans only 0.92-0.92 s over the 2 runs that settle while delta12_0 spans 31.04 to 61.15 deg" \
         in leading.verdict.text
 
 

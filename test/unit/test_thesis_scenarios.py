@@ -201,13 +201,13 @@ def test_ch6a_estimator_finds_the_damping_of_d1_2pu(two_machine):
     """D1 = 2 pu (psi2 = -0.2 1/s in the damper's frame), the hybrid fault: the estimator
     reaches psi2_hat = -0.1996 1/s within 1.5 s (from 0), and the first swings of the
     fixed and the adaptive scheme (the tuned backstepping preset nonlinear_two_machine,
-    the scenarios' choice) differ by 0.009 deg (-16.368 / -16.377 deg): the damper starts
+    the scenarios' choice) differ by 0.007 deg (-15.951 / -15.959 deg): the damper starts
     at clearing, when the estimate has barely moved."""
     fixed, ad = two_machine["ch6a_damping_d2_fixed"], two_machine["ch6a_damping_d2_adaptive"]
     assert not fixed.result.estimates and ad.psi[0] == pytest.approx(-0.2, abs=1e-3) and math.isnan(ad.psi[1])
     assert ad.result.estimates[0][1].psi2_hat == 0.0
-    assert fixed.angle("G1-G2")["first_swing_deg"] == pytest.approx(-16.368, abs=0.01)
-    assert ad.angle("G1-G2")["first_swing_deg"] == pytest.approx(-16.377, abs=0.01)
+    assert fixed.angle("G1-G2")["first_swing_deg"] == pytest.approx(-15.951, abs=0.01)
+    assert ad.angle("G1-G2")["first_swing_deg"] == pytest.approx(-15.959, abs=0.01)
 
 
 def test_two_machine_disturbances_with_the_upfc_frozen(two_machine):

@@ -55,21 +55,23 @@ def test_hybrid_thesis_constants_leave_no_oscillatory_rotor_mode(thesis):
 
 
 def test_tuned_hybrid_rotor_modes(tuned):
-    assert [round(m.eigenvalue.real, 3) for m in tuned["rotor"]] == [-5.048, -9.039]
-    assert not tuned["oscillatory"]
+    assert [round(m.eigenvalue.real, 3) for m in tuned["rotor"]] == [-6.382, -8.07]
+    assert not tuned["oscillatory"] and all(abs(m.eigenvalue.imag) < 1e-9 for m in tuned["rotor"])
 
 
-@pytest.mark.parametrize("preset, eig, measured", [(None, -0.16306, -0.16341), (TUNED_PRESET, -5.0481, -5.1118)])
-def test_small_disturbance_run_decays_at_the_eigenvalue(preset, eig, measured, thesis, tuned):
+@pytest.mark.parametrize("preset, eig, measured, rel", [(None, -0.16306, -0.16341, 0.02),
+                                                        (TUNED_PRESET, -6.3821, -6.6559, 0.05)])
+def test_small_disturbance_run_decays_at_the_eigenvalue(preset, eig, measured, rel, thesis, tuned):
     """delta_G1 + 0.5 deg at t = 0, damper from t = 0: delta12's fitted aperiodic term
     decays at -0.1634 1/s (eigenvalue -0.1631, 0.2 %) with the thesis constants and
-    -5.112 1/s (eigenvalue -5.048, 1.3 %) with the tuned ones."""
+    -6.656 1/s with the tuned ones, whose two real rotor modes (-6.382, -8.070 1/s, residues
+    of opposite sign) one term cannot separate: 4.3 % off the slower (report.nonlinear.KICK)."""
     lam = (thesis if preset is None else tuned)["rotor"][0].eigenvalue.real
     assert lam == pytest.approx(eig, abs=1e-4)
     sigma, run = kick_decay(preset, *KICK[preset])
     assert not run.diverged
     assert sigma == pytest.approx(measured, abs=2e-3 * abs(measured))
-    assert sigma == pytest.approx(lam, rel=0.02)
+    assert sigma == pytest.approx(lam, rel=rel)
 
 
 @pytest.fixture(scope="module")
@@ -100,7 +102,7 @@ def test_ch5_verdicts_name_their_measured_causes(ch5):
 def test_fault_study_first_swing_made_before_the_damper_starts():
     """The thesis fault (cleared and L1 opened at 0.65 s): by clearing, where the
     backstepping damper starts, delta12 has moved -10.51 deg of its -18.21-deg first swing
-    (thesis constants; -16.13 deg with the tuned constants), against -8.18 of -11.99 deg
+    (thesis constants; -15.74 deg with the tuned constants), against -9.27 of -15.67 deg
     under the lead-lag nonlinear_two_machine, which acts during the fault (2-s runs: the
     first swings are over by then, and the same as in the report's 10-s runs)."""
     hy, ll = load_scenario("two_machine_hybrid"), load_scenario("two_machine_leadlag")
@@ -112,5 +114,5 @@ def test_fault_study_first_swing_made_before_the_damper_starts():
 
     runs = {"hybrid": run(hy, None, "h"), "tuned": run(hy, TUNED_PRESET, "t"), "lead": run(ll, TUNED_PRESET, "l")}
     text = _during_fault(runs, "hybrid", "lead")
-    assert "moved -10.51 deg of its -18.21-deg first swing, against -8.18 of -11.99 deg" in text
-    assert "moved -10.51 deg of its -16.13-deg first swing" in _during_fault(runs, "tuned", "lead")
+    assert "moved -10.51 deg of its -18.21-deg first swing, against -9.27 of -15.67 deg" in text
+    assert "moved -10.51 deg of its -15.74-deg first swing" in _during_fault(runs, "tuned", "lead")

@@ -286,9 +286,10 @@ def two_machine_estimator(ctx: Context) -> Section:
     off = np.flatnonzero(np.abs(pe - psi2_true) > 0.1 * abs(psi2_true))
     t10 = float(te[off[-1] + 1]) if off.size and off[-1] + 1 < te.size else (0.0 if not off.size else math.inf)
     gain = m[fx]["settle"] - m[ad]["settle"]
-    sens = (f"D1 enters the damper's model only as psi2 x2: with psi2_hat = {pe[-1]:.4f} 1/s against 0 the largest "
-            f"aperiodic term moves from {m[fx]['aperiodic']:.2f} to {m[ad]['aperiodic']:.2f} 1/s and the settling by "
-            f"{gain:.2f} s, against Kd = {kd:.3f} 1/s of the law (preset {damper.preset})")
+    sens = (f"D1 enters the damper's model only as psi2 x2: with psi2_hat = {pe[-1]:.4f} 1/s against 0 the "
+            f"settling moves by {gain:.2f} s, against Kd = {kd:.3f} 1/s of the law (preset {damper.preset}); the "
+            f"largest fitted aperiodic term is {m[fx]['aperiodic']:.2f} 1/s without and {m[ad]['aperiodic']:.2f} 1/s "
+            "with the estimate (the largest by RMS, not necessarily the same term in both runs)")
     f = [
         sooner(Claim("Issue 15", "with D1 = 2 pu, the adaptive hybrid settles delta12 sooner than the fixed one", "yes"),
                _settling(m, "adaptive", ad), _settling(m, "fixed", fx), sens),

@@ -91,8 +91,12 @@ def kick_decay(preset: str | None, duration: float, fit_from: float) -> tuple[fl
 
 KICK = {None: (4.0, 0.5), TUNED_PRESET: (3.0, 0.0)}
 """(record s, fit from s) of the cross-check run: with the thesis constants the fit starts
-once the fast rotor mode (-20.6 1/s) has decayed 3e4-fold; the tuned constants' two rotor
-modes (-5.05, -9.04 1/s) are within a factor 2 and the pencil separates them from t = 0."""
+once the fast rotor mode (-20.6 1/s) has decayed 3e4-fold. The tuned constants' two rotor
+modes (-6.38, -8.07 1/s) are 1.26x apart with residues of opposite sign: the one-term fit
+from t = 0 lies between them (-6.66 1/s, 4 % off the slower), and a later window does not
+help the pencil (-5.29 from 0.3 s, -5.90 from 0.6 s: the deviation is then below 0.01 deg),
+while the log-slope of |delta12 - delta12(3 s)| goes -6.01, -6.33, -6.44 1/s over
+0.6-1.0, 1.0-1.5, 1.2-1.8 s (measured 2026-12-20)."""
 
 
 def _eig(z: complex) -> str:
