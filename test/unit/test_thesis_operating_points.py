@@ -138,3 +138,14 @@ def test_input_choice_quick(ctx):
     assert rows["phi_SH"][6] == "yes (1.023 s)"
     (f,) = s.findings
     assert f.verdict.kind == "reproduced"
+
+
+def test_the_tuned_hybrid_loses_the_light_leading_point_and_the_report_says_how(ctx):
+    """P1 = 0.2, Q1 = -0.3 pu (outside the tuning set, which holds Q1): the hybrid with
+    nonlinear_two_machine diverges 21 ms after clearing with m_SR at its limit
+    (docs/controllers.md: L3 = dPe1/du falls to zero while u is held at +1)."""
+    sc = op._hybrid_scenario()
+    r = ctx.run(sc, case=op.at_operating_point(sc.case, op.MACHINE, 0.2, -0.3), duration=3.0, name="op_0.2_-0.3")
+    assert r.diverged
+    assert op.loss_cause(r) == "diverged at 0.671 s, 21 ms after clearing, with |m_SR| at 1.000 from 0.660 s"
+

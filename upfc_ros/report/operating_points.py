@@ -116,6 +116,23 @@ def _lost(run) -> bool:
     return run.diverged or any(e["kind"] in ("diverged", "out_of_step") for e in run.trajectory.events)
 
 
+def loss_cause(run) -> str:
+    """What the record of a lost run shows at its end (measured; the mechanism is in
+    docs/controllers.md): how it ended and when against the last clearing, and since when
+    |m_SR| held its largest value."""
+    tr = run.trajectory
+    t = tr.t
+    ev = [e for e in tr.events if e["kind"] in ("diverged", "out_of_step")]
+    kind, t_end = (str(ev[0]["kind"]), float(ev[0]["time"])) if ev else ("diverged", float(t[-1]))
+    clear = max((float(e["time"]) for e in tr.events if e["kind"] == "clear" and float(e["time"]) <= t_end),
+                default=float(t[0]))
+    m = np.abs(tr.m_sr[:, 0])
+    below = np.flatnonzero(m < 0.999 * m.max())
+    k_top = int(below[-1] + 1) if below.size else 0
+    return (f"{kind.replace('_', ' ')} at {t_end:.3f} s, {1e3 * (t_end - clear):.0f} ms after clearing, with "
+            f"|m_SR| at {m.max():.3f} from {t[min(k_top, t.size - 1)]:.3f} s")
+
+
 def _swing(run) -> dict:
     """run_metrics' delta12 entry plus ``settle`` (s, inf when not settled) and ``lost``."""
     a = dict(run_metrics(run.trajectory)["angles"][ANGLE])
@@ -210,7 +227,8 @@ def _op_section(ctx: Context, scheme: str, figs: str, key: str, preset: str) -> 
     f = [finding(Claim(f"Figs. {figs}", f"the {scheme} keeps the system stable at every operating point", "yes"),
                  not lost, f"{len(res) - len(lost)} of {len(res)} runs in step"
                  + (f"; not settled by {op_duration(ctx, scheme):g} s: {pts_text(unsettled)}" if unsettled else ""),
-                 f"lost synchronism or diverged at {pts_text(lost)}"),
+                 "; ".join(f"{pts_text([k])}: {loss_cause(res[k]['run'])}" for k in lost)
+                 + (" (docs/controllers.md, Tuning on the nonlinear fault set)" if scheme == "hybrid" else "")),
          finding(Claim(f"Figs. {figs}", "leading power factor (Q1 = -0.3 pu) gives a larger angle difference "
                                         "and a less damped swing than Q1 = +0.3 pu at the same P1", "yes"),
                  all(larger.values()) and all(slower.values()), f"Q1 = -0.3 vs +0.3 pu: {per_p}",
