@@ -5,7 +5,8 @@ description: >-
   backstepping damper assumes psi2 = 0 (no estimator), on the fault of
   two_machine_hybrid. Compare with ch6a_damping_d2_adaptive (the hybrid scheme: the
   estimator feeds psi2_hat). Change (issue 15): the damper uses the preset
-  nonlinear_two_machine (Kd = 4.807, KT = 4.095, KS = 283.5, tuned on the fault set)
+  nonlinear_two_machine (tuned on the fault set: upfc-ros tune --spec
+  backstepping_two_machine; its values and how they were found are in the preset's file)
   instead of the thesis constants, whose -0.056 1/s error mode (18 s time constant,
   measured on this fault) left both runs unsettled on the 10 s record, so that the
   comparison measured the creep and not the estimator.
