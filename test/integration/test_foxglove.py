@@ -198,10 +198,13 @@ def test_plant_previews_its_states_decimated_in_wall_time(ros_procs, ros_node):
     assert 0.6 * PREVIEW_RATE * wall - 5 <= len(previews) <= 1.05 * PREVIEW_RATE * wall + 3, (
         f"{len(previews)} previews in {wall:.2f} s of stepping at {final['steps_per_s']:.0f} steps/s")
     assert all(b > a for a, b in zip(steps, steps[1:])) and steps[-1] >= 10000 - 0.5 * final["steps_per_s"]
-    # the same samples as /grid/state: every preview whose step the test also got there is identical
+    # the same samples as /grid/state: every preview whose step the test also got there is identical.
+    # The lockstep plant does not wait for this reader, so on a loaded machine it gets only part of
+    # /grid/state (93 of 226 previewed steps in a fresh-clone CI run beside a report build); 20 keep
+    # the byte comparison from being vacuous.
     states = {deserialize_message(d, GridState).step: bytes(d) for d in got["/grid/state"]}
     common = [k for k in steps if k in states]
-    assert len(common) >= 0.5 * len(steps), f"{len(common)} of {len(steps)} previewed steps also received"
+    assert len(common) >= 20, f"{len(common)} of {len(steps)} previewed steps also received"
     assert all(states[k] == d for k, d in previews if k in states)
 
 
