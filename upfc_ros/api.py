@@ -55,8 +55,9 @@ def run_node(cls: type[Controller], argv: Sequence[str] | None = None, prog: str
     time), ``--start-time``, ``--stop-time``, ``--sample-period`` and the rest
     (``--help``), and the constructor's plain parameters as ROS parameters
     (``--ros-args -p gain:=-5.0``); it subscribes ``/grid/state``, resets ``cls`` from the applied command
-    at its start time (bumpless), answers every state on ``/upfc/command`` (empty when not
-    due; so a lockstep plant waits for it), logs and replaces a bad update by a command
+    at its start time (bumpless), answers its sample instants on ``/upfc/command``, each
+    answer declaring the next step it answers (``next_step``: a lockstep plant waits for it
+    then), logs and replaces a bad update by a command
     the plant rejects, and shuts down cleanly. ``prog`` is the executable's name and the
     default node name (default: the top-level package of ``cls``, which is the package
     and executable name ``upfc-ros new-controller`` generates)."""

@@ -26,8 +26,15 @@ ALL_BITS = sum(MASK_BITS.values())
 
 def stamp(t: float) -> Time:
     """Sim time (s) as ``builtin_interfaces/Time``."""
+    return set_stamp(Time(), t)
+
+
+def set_stamp(msg: Time, t: float) -> Time:
+    """Write sim time ``t`` (s) into the ``builtin_interfaces/Time`` ``msg`` (a message
+    reused at every step); return it."""
     sec = int(math.floor(t))
-    return Time(sec=sec, nanosec=min(int(round((t - sec) * 1e9)), 999_999_999))
+    msg.sec, msg.nanosec = sec, min(int(round((t - sec) * 1e9)), 999_999_999)
+    return msg
 
 
 def _floats(values: np.ndarray) -> array.array:
@@ -37,11 +44,14 @@ def _floats(values: np.ndarray) -> array.array:
 
 
 class StateMessage:
-    """One reusable ``GridState`` for a publisher of one case's snapshots.
+    """One reusable ``GridState`` for a publisher of one case's snapshots (the plant's
+    1 ms path allocates no message).
 
-    The name lists are set once: rclpy type-checks a list field element by element on
-    every assignment, which cost about 40 % of building the message at 1 kHz. Each
-    :meth:`fill` sets the numbers, the stamp and the fault/branch lists."""
+    The name lists are set once. Each float array field holds one ``array.array('d')``
+    for the life of the message, and :meth:`fill` copies a snapshot's values into it
+    through a NumPy view of its buffer (no per-element Python; rclpy's C conversion
+    reads an ``array.array`` field by its buffer, one ``memcpy``). The fault and branch
+    lists are assigned only when they change (rarely: an event)."""
 
     def __init__(self, s: GridSnapshot) -> None:
         self.msg = GridState()
@@ -49,17 +59,24 @@ class StateMessage:
         self.msg.bus_names = list(s.bus_names)
         self.msg.machine_names = list(s.machine_names)
         self.msg.upfc_names = list(s.upfc_names)
+        self._views = []
+        for f in SERIES:
+            setattr(self.msg, f, _floats(getattr(s, f)))  # the setter stores a copy: view the message's own
+            self._views.append((f, np.frombuffer(getattr(self.msg, f), dtype=np.float64)))  # never resized
+        self._lists: tuple[tuple[str, ...], tuple[str, ...]] | None = None
 
     def fill(self, s: GridSnapshot) -> GridState:
         msg = self.msg
-        msg.stamp = stamp(s.t)
+        set_stamp(msg.stamp, s.t)
         msg.step = s.step
         msg.sim_time = s.t
         msg.topology_version = s.topology_version
-        for f in SERIES:
-            setattr(msg, f, _floats(getattr(s, f)))
-        msg.active_faults = list(s.active_faults)
-        msg.open_branches = list(s.open_branches)
+        for f, view in self._views:
+            view[:] = getattr(s, f)
+        lists = (tuple(s.active_faults), tuple(s.open_branches))
+        if lists != self._lists:
+            self._lists = lists
+            msg.active_faults, msg.open_branches = list(lists[0]), list(lists[1])
         return msg
 
 
@@ -74,19 +91,41 @@ def msg_to_snapshot(msg: GridState) -> GridSnapshot:
     )
 
 
-def update_to_msg(update: CommandUpdate, source: str, step: int, t: float) -> UpfcCommand:
-    """A controller's channel values as one ``UpfcCommand`` answering ``step``."""
-    msg = UpfcCommand()
-    msg.stamp = stamp(t)
-    msg.source = source
-    msg.answers_step = step
-    per_device: dict[str, DeviceCommand] = {}
-    for (device, ch), value in update.items():
-        d = per_device.setdefault(device, DeviceCommand(device=device, channel_mask=0))
-        d.channel_mask |= MASK_BITS[ch]
-        setattr(d, ch, float(value))
-    msg.devices = list(per_device.values())
-    return msg
+def update_to_msg(update: CommandUpdate, source: str, step: int, t: float, next_step: int = 0) -> UpfcCommand:
+    """A controller's channel values as one ``UpfcCommand`` answering ``step``, declaring
+    ``next_step`` (the next step the source answers; 0: the next step)."""
+    return CommandMessage(source).fill(update, step, t, next_step)
+
+
+class CommandMessage:
+    """One reusable ``UpfcCommand`` of one source (a controller's per-state path
+    allocates no message): the ``DeviceCommand`` entries of each set of channels are
+    built once, :meth:`fill` writes the values, the stamp and the steps into them."""
+
+    def __init__(self, source: str) -> None:
+        self.msg = UpfcCommand()
+        self.msg.source = source
+        self._layouts: dict[tuple, tuple[list[DeviceCommand], list[tuple[DeviceCommand, str]]]] = {}
+
+    def fill(self, update: CommandUpdate, step: int, t: float, next_step: int = 0) -> UpfcCommand:
+        msg = self.msg
+        set_stamp(msg.stamp, t)
+        msg.answers_step = step
+        msg.next_step = next_step
+        keys = tuple(update)
+        layout = self._layouts.get(keys)
+        if layout is None:
+            per_device: dict[str, DeviceCommand] = {}
+            slots = []
+            for device, ch in keys:
+                d = per_device.setdefault(device, DeviceCommand(device=device, channel_mask=0))
+                d.channel_mask |= MASK_BITS[ch]
+                slots.append((d, ch))
+            layout = self._layouts[keys] = (list(per_device.values()), slots)
+        msg.devices = layout[0]
+        for (d, ch), value in zip(layout[1], update.values()):
+            setattr(d, ch, float(value))
+        return msg
 
 
 def msg_to_update(msg: UpfcCommand) -> CommandUpdate:

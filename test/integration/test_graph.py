@@ -108,7 +108,9 @@ def test_lockstep_run_reproduces_the_in_process_run(ros_procs, ros_node, tmp_pat
     wait_exit(ros_node, plant, 120, "the lockstep plant to finish")
     log = ros_procs.log(plant)
     assert ("composed: ['regulator', 'estimator', 'damper'] run in this process" in log) == composed
-    assert re.search(r"over 3600 commands", log)  # every controller answered every step (3 x 1200)
+    # each controller answered its sample instants only: the regulator and the estimator
+    # every step (2 x 1200), the damper step 0 (its join, declaring step 650) and 650..1199
+    assert re.search(r"over 2951 commands", log)
     ros_node.spin_until(lambda: lis.last_step >= 1200, 10, "the last state")
     ip = in_process("two_machine_hybrid", duration)
     assert sorted(lis.states) == list(range(1201)) == ip.step.tolist()
@@ -484,7 +486,8 @@ def test_a_waiting_damper_holds_its_first_state_until_it_hears_the_estimator(ros
 def test_a_waiting_damper_without_an_estimator_goes_on_after_its_waits(ros_procs, ros_node):
     """The first state waits FIRST_ESTIMATE_WAIT for the estimator (longer than DDS's late
     matches), only the newest state waits meanwhile, and once the estimator has been
-    heard a state waits ESTIMATE_WAIT for the estimate answering the previous one."""
+    heard a state at which the damper runs (from its start, 0.65 s: step 650, the step
+    its answers declared) waits ESTIMATE_WAIT for the estimate answering the step before."""
     from upfc_ros.nodes.controller import ESTIMATE_WAIT, FIRST_ESTIMATE_WAIT
     src, proc = _waiting_damper(ros_procs, ros_node)
     sent = time.monotonic()
@@ -496,16 +499,17 @@ def test_a_waiting_damper_without_an_estimator_goes_on_after_its_waits(ros_procs
     ros_node.spin_for(0.3)
     assert [c.answers_step for _, c in src.commands] == [3]   # the newest state, once
     assert f"no estimator heard after {FIRST_ESTIMATE_WAIT:g} s; going on" in ros_procs.log(proc)
-    src.estimate(3)
+    assert src.commands[0][1].next_step == 650
+    src.estimate(649)
     ros_node.spin_for(0.2)
-    src.state_pub.publish(src.state_at(4))  # the estimate answering 3 is there: at once
-    ros_node.spin_until(lambda: len(src.commands) >= 2, 2, "the answer to state 4")
-    assert src.commands[1][1].answers_step == 4
+    src.state_pub.publish(src.state_at(650))  # the estimate answering 649 is there: at once
+    ros_node.spin_until(lambda: len(src.commands) >= 2, 2, "the answer to state 650")
+    assert src.commands[1][1].answers_step == 650 and src.commands[1][1].devices  # it started
     sent = time.monotonic()
-    src.state_pub.publish(src.state_at(5))  # the estimate answering 4 never comes
-    ros_node.spin_until(lambda: len(src.commands) >= 3, ESTIMATE_WAIT + 5, "the answer to state 5")
+    src.state_pub.publish(src.state_at(651))  # the estimate answering 650 never comes
+    ros_node.spin_until(lambda: len(src.commands) >= 3, ESTIMATE_WAIT + 5, "the answer to state 651")
     assert ESTIMATE_WAIT - 0.05 < src.commands[2][0] - sent < ESTIMATE_WAIT + 1.0
-    assert src.commands[2][1].answers_step == 5
+    assert src.commands[2][1].answers_step == 651
     assert f"estimate for the previous state missing after {ESTIMATE_WAIT:g} s; going on" in ros_procs.log(proc)
 
 

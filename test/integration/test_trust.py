@@ -73,6 +73,49 @@ def test_lockstep_rejects_ghosts_and_an_impostor_and_keeps_the_in_process_trajec
     assert np.abs(tr.m_sr - ref.m_sr).max() < 1e-9 and np.abs(tr.delta - ref.delta).max() < 1e-9
 
 
+def test_realtime_binds_each_source_to_its_writer_and_rejects_an_impostor(ros_procs, ros_node, tmp_path):
+    """Writer binding in real time too (the plant takes its commands with their
+    MessageInfo in both modes): a second writer sending as the live lead-lag damper,
+    every 10 ms for 1.5 s, is rejected as impersonation and counted, its value never
+    applied; the damper keeps its channels (a hold of 2 s, so that a slow machine's
+    late answers cannot make the damper look silent and let the impostor re-bind)."""
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
+    from upfc_ros_msgs.msg import DeviceCommand, UpfcCommand
+    from upfc_ros.grid.trajectory import Trajectory
+    scenario = "two_machine_leadlag"
+    lis = Listener(ros_node)
+    pub = ros_node.node.create_publisher(UpfcCommand, "/upfc/command",
+                                         QoSProfile(depth=100, reliability=ReliabilityPolicy.RELIABLE))
+    for n, t in (("regulator", "ac_dc_regulator"), ("damper", "lead_lag_damper")):
+        ros_procs.start(t, "--scenario", scenario, "--controller", n, "--state-reliability", "best_effort")
+    npz = tmp_path / "run.npz"
+    plant = ros_procs.start("plant", "--scenario", scenario, "--mode", "realtime", "--duration", "10.0",
+                            "--hold-time", "2.0", "--min-subscribers", "3", "--trajectory-out", str(npz))
+    alive = lambda: ros_procs.check_alive(plant)  # noqa: E731
+    ros_node.wait_matched(pub, 30, procs=alive)
+    ros_node.spin_until(lambda: "damper joined" in ros_procs.log(plant) and lis.last_step >= 0, 60,
+                        "the damper to join", alive)
+    sent = 0
+    t_end = time.monotonic() + 1.5
+    while plant.poll() is None and time.monotonic() < t_end:
+        c = UpfcCommand(source="damper", answers_step=max(lis.last_step, 0))
+        c.devices = [DeviceCommand(device="UPFC1", channel_mask=DeviceCommand.M_SR, m_sr=IMPOSTOR_M_SR)]
+        pub.publish(c)
+        sent += 1
+        ros_node.spin_for(0.01)
+    ros_node.spin_until(lambda: plant.poll() is not None, 60, "the run to end")
+    assert plant.returncode == 0
+    log = ros_procs.log(plant)
+    assert sent > 50
+    assert "rejected command from 'damper': impersonation" in log
+    assert "re-bound" not in log and "fail-safe" not in log
+    assert "UPFC1.m_sr owner - -> damper" in log
+    tr = Trajectory.load(npz)
+    assert tr.meta["rejected_commands"] >= sent // 2  # best effort on the plant's side: a few may be lost
+    assert not np.any(tr.m_sr == IMPOSTOR_M_SR)
+    assert np.abs(tr.m_sr).max() > 1e-3  # the damper acted on the fault
+
+
 def test_a_plant_restarted_under_a_live_controller_is_taken_without_a_bump(ros_procs, ros_node, tmp_path):
     """A lead-lag damper outlives its plant: the first plant runs the fault (the
     damper's filter far from rest), is killed 0.4 s after clearing; an undisturbed new

@@ -5,7 +5,9 @@ test) publishes /grid/state every DECIMATION steps; the probe
 controller answers each state with m_sr = SCALE * (step % 1000) and answers_step = step.
 Checked: field values and step numbers of both messages, that the plant applies the
 value commanded for the step it answered, and that the plant keeps running when the
-controller is SIGKILLed and takes commands again from a restarted one.
+controller is SIGKILLed and takes commands again from a restarted one (under a new
+node name: the plant binds each source to its DDS writer, and a new writer under the
+old name is an impostor until the old one has been silent for the hold time).
 """
 import math
 import re
@@ -156,8 +158,11 @@ def test_plant_and_controller_exchange_and_survive_controller_kill(ros_procs, ro
     assert all(s.m_sr[0] == held for s in tail[-20:]), 'plant must hold the last command'
     check_states(rec.states)
 
-    # Restart it: commands resume and answer the new steps.
-    controller2 = ros_procs.start('probe_controller', '--device', 'UPFC1', '--scale', str(SCALE))
+    # Restart it: commands resume and answer the new steps. Under a new name, which takes
+    # the held channel with its first value (takeover "newest"); under the old one it
+    # would be rejected as an impostor for the hold time (1000 s here).
+    controller2 = ros_procs.start('probe_controller', '--device', 'UPFC1', '--scale', str(SCALE),
+                                  '--ros-args', '-r', '__node:=probe_controller_2')
     restart_step = rec.states[-1].step
     ros_node.spin_until(lambda: any(c.answers_step > restart_step for c in rec.commands[n_cmd:])
                         and rec.states[-1].m_sr[0] != held, 30,
@@ -166,7 +171,7 @@ def test_plant_and_controller_exchange_and_survive_controller_kill(ros_procs, ro
     n1 = len(rec.states)
     ros_node.spin_until(lambda: len(rec.states) >= n1 + 20, 20, '20 more states', alive)
     new = rec.commands[n_cmd:]
-    check_commands(new, {s.step for s in rec.states})
+    check_commands(new, {s.step for s in rec.states}, source='probe_controller_2')
     assert min(c.answers_step for c in new) > last_step
     silent = (kill_step, restart_step, held)
     resume = min(s.step for s in rec.states if s.step > restart_step and s.m_sr[0] != held)

@@ -7,7 +7,7 @@ import pytest
 
 from upfc_ros.control.base import Controller
 from upfc_ros.control.loop import Entry, run_closed_loop
-from upfc_ros.control.schedule import ChannelArbiter, Window
+from upfc_ros.control.schedule import NEVER, ChannelArbiter, Window
 from upfc_ros.grid.case import load_case
 from upfc_ros.grid.simulator import CommandError, Simulator
 
@@ -121,3 +121,49 @@ def test_in_process_an_out_of_range_command_stops_the_run_with_the_arbiter_reaso
     sim = Simulator(load_case("two_machine"))
     with pytest.raises(CommandError, match=r"bad: UPFC1.m_sr = 1.5 outside \[0, "):
         run_closed_loop(sim, [Entry(_Constant("bad", 1.5))], duration=0.01)
+
+
+@pytest.mark.parametrize("start, period, dt", [(0.0, 1e-3, 1e-3), (0.0, 10e-3, 1e-3), (0.65, 1e-3, 1e-3),
+                                               (0.0123, 7e-3, 1e-3), (0.65, 4e-3, 0.5e-3)])
+def test_a_window_names_every_step_it_runs_at_before_that_step(start, period, dt):
+    """The "next step I need" contract: stepping only from each declared step to the
+    next (every other step skipped, as a lockstep plant that waits only at the declared
+    steps lets a controller skip them), the window runs at exactly the steps of the
+    window stepped through every step, and declares each of them."""
+    every, declared, runs, n = Window(start, 1.0, period), Window(start, 1.0, period), [], int(round(1.2 / dt))
+    expected = [k for k in range(n) if any(every.advance(k, k * dt, dt))]
+    k = 0
+    while k < n:
+        assert declared.would_run(k, k * dt, dt) == (k in expected)
+        starts, due = declared.advance(k, k * dt, dt)
+        if starts or due:
+            runs.append(k)
+        nxt = declared.next_step(k, dt)
+        assert nxt > k and not any(j in expected for j in range(k + 1, min(nxt, n)))
+        k = nxt
+    assert runs == expected and len(expected) > 10
+    assert declared.next_step(k, dt) == NEVER  # stopped at 1.0 s: never again
+
+
+def test_lockstep_waits_for_a_source_only_at_the_step_it_declared(arb):
+    assert arb.offer("damper", {PHI_SR: 1.5}, 0, 0, next_step=650).accepted  # joins; next runs at step 650
+    assert arb.offer("regulator", {M_SR: 0.01}, 0, 0).accepted  # every step (next_step 0: the next)
+    assert arb.waiting_for(1) == ["regulator"]
+    arb.offer("regulator", {M_SR: 0.01}, 1, 1)
+    assert arb.waiting_for(1) == [] and arb.waiting_for(649) == ["regulator"]
+    assert arb.waiting_for(650) == ["damper", "regulator"]
+    arb.offer("damper", {PHI_SR: 0.5}, 650, 650, next_step=660)
+    assert arb.waiting_for(655) == ["regulator"] and "damper" in arb.waiting_for(660)
+
+
+def test_a_source_is_silent_in_real_time_from_the_step_it_declared(arb):
+    arb.offer("damper", {M_SR: 0.02}, 10, 10, next_step=60)  # a 50 ms controller
+    arb.enforce_hold(159)  # 100 steps after the step before 60: still held
+    assert arb.owners[M_SR] == "damper"
+    arb.enforce_hold(160)
+    assert M_SR not in arb.owners
+    arb.offer("lead_lag", {PHI_SR: 1.5}, 200, 200, next_step=NEVER)  # stopped: silent from its last answer
+    arb.enforce_hold(300)
+    assert arb.owners[PHI_SR] == "lead_lag"
+    arb.enforce_hold(301)
+    assert PHI_SR not in arb.owners

@@ -13,13 +13,14 @@ from upfc_ros.graph_inspect import RateMeter, field_comments, format_message
 
 def test_echo_yaml_round_trips_with_each_fields_comment():
     from upfc_ros_msgs.msg import DeviceCommand, GridEvent, UpfcCommand
-    cmd = UpfcCommand(source="damper", answers_step=42)
+    cmd = UpfcCommand(source="damper", answers_step=42, next_step=52)
     cmd.stamp.sec, cmd.stamp.nanosec = 3, 500
     cmd.devices = [DeviceCommand(device="UPFC1", channel_mask=DeviceCommand.M_SR, m_sr=0.125, phi_sr=-1.5),
                    DeviceCommand(device="UPFC2", channel_mask=3, m_sh=0.5)]
     lines = format_message(cmd, field_comments("upfc_ros_msgs/msg/UpfcCommand"))
     doc = yaml.safe_load("\n".join(lines))
-    assert doc == {"stamp": {"sec": 3, "nanosec": 500}, "source": "damper", "answers_step": 42, "devices": [
+    assert doc == {"stamp": {"sec": 3, "nanosec": 500}, "source": "damper", "answers_step": 42, "next_step": 52,
+                   "devices": [
         {"device": "UPFC1", "channel_mask": 4, "m_sh": 0.0, "phi_sh": 0.0, "m_sr": 0.125, "phi_sr": -1.5},
         {"device": "UPFC2", "channel_mask": 3, "m_sh": 0.5, "phi_sh": 0.0, "m_sr": 0.0, "phi_sr": 0.0}]}
     assert "  phi_sr: -1.5  # rad, phase of the series converter, in [-2 pi, 2 pi]" in lines          # nested type's comment

@@ -38,9 +38,14 @@ Command rules (:class:`ChannelArbiter`):
   ignored; a channel without owner goes to the first allowed source that sends on it;
 * hold and fail-safe: a channel whose owner has been silent for ``hold_time`` s of sim
   time returns to its operating-point value and has no owner;
-* lockstep: at each step the plant waits until every joined, not dropped source has
-  answered that step; a source silent past the wall-clock timeout is dropped and its
-  channels fail safe at once; a source joins with its first valid command.
+* lockstep: each command declares the next step its source will answer (``next_step``:
+  the next step its :class:`Window` may update or activate at, :meth:`Window.next_step`;
+  by default the next step); at step ``k`` the plant waits until every joined, not
+  dropped source that declared a step ``<= k`` has answered ``k``, so a controller sampled
+  every 10 ms costs one exchange in ten; a source silent past the wall-clock timeout is
+  dropped and its channels fail safe at once; a source joins with its first valid command.
+  In real time a source is silent when it has not answered for ``hold_time`` after the
+  step it declared.
 """
 
 from __future__ import annotations
@@ -53,6 +58,9 @@ import numpy as np
 from ..grid.case import Case
 from ..grid.simulator import command_value_error
 from .base import CHANNEL_INDEX, Channel, CommandUpdate
+
+NEVER = 2**64 - 1  # a ``next_step`` that never comes: the source will not answer again (``uint64`` max)
+
 
 @dataclass
 class Window:
@@ -81,6 +89,26 @@ class Window:
             self.period_steps = max(1, int(round(self.sample_period / dt)))
         return starts, self.active and (k - self.start_step) % self.period_steps == 0
 
+    def would_run(self, k: int, t: float, dt: float) -> bool:
+        """Whether :meth:`advance` to step ``k`` would return ``starts`` or ``due``,
+        without moving there."""
+        eps = 1e-9 * dt
+        if self.active:
+            return t < self.stop - eps and (k - self.start_step) % self.period_steps == 0
+        return self.start_step < 0 and t >= self.start - eps
+
+    def next_step(self, k: int, dt: float) -> int:
+        """After :meth:`advance` to ``k``: the first step after ``k`` at which it may
+        return ``starts`` or ``due`` (the step a lockstep plant must wait for this
+        controller's answer). Never later than that step: a not yet active window
+        names the step of ``start`` rounded down (a step too early is answered with an
+        empty command and a new ``next_step``); :data:`NEVER` once stopped."""
+        if self.active:
+            return k + self.period_steps - (k - self.start_step) % self.period_steps
+        if self.start_step >= 0 or math.isinf(self.start):
+            return NEVER
+        return max(k + 1, int(self.start / dt))
+
 
 @dataclass
 class Verdict:
@@ -94,6 +122,7 @@ class Verdict:
 class Source:
     name: str
     last_step: int = -1  # last plant step it answered
+    next_step: int = 0  # the next step it will answer (declared with its last command)
     dropped: bool = False
     claimed: set[Channel] = field(default_factory=set)  # channels it has sent on
     writer: bytes | None = None  # the writer it is bound to (DDS publisher GUID), from its join
@@ -136,6 +165,7 @@ class ChannelArbiter:
     rejected_by_kind: dict[str, int] = field(default_factory=dict)
     armed: dict[Channel, str] = field(default_factory=dict)  # switch: channel -> source taking it at its next value
     blocked: set[tuple[str, Channel]] = field(default_factory=set)  # deactivated (source, channel)
+    revision: int = 0  # counts the writes to ``cmd`` (the plant applies it to the simulator only when it moved)
 
     def __post_init__(self) -> None:
         self.cmd = self.cmd0.copy()
@@ -210,11 +240,20 @@ class ChannelArbiter:
         """``hold_time`` in steps."""
         return int(round(self.hold_time / self.dt))
 
+    def silent_steps(self, src: Source, step: int) -> int:
+        """Steps ``src`` has been silent at ``step``: since its last answer or, if it
+        declared a later ``next_step``, since the step before that one (one that declared
+        :data:`NEVER`, a stopped controller, is silent from its last answer)."""
+        expected = src.last_step if src.next_step == NEVER else max(src.last_step, src.next_step - 1)
+        return step - expected
+
     def offer(self, source: str, update: CommandUpdate, answers_step: int, step: int,
               mask_ok: bool = True, writer: bytes | None = None, now: float | None = None,
-              n_entries: int = 0) -> Verdict:
+              n_entries: int = 0, next_step: int = 0) -> Verdict:
         """Take a command from ``source``, sent by ``writer`` (its publisher's GUID) at
-        wall time ``now`` (for the join rate); returns whether it was accepted."""
+        wall time ``now`` (for the join rate), declaring the next step it will answer
+        (``next_step``; 0 or not after ``answers_step``: the next step); returns whether
+        it was accepted."""
         verdict = self.validate(update, answers_step, step, mask_ok, n_entries)
         if verdict.accepted:
             verdict = self._admit(source, update) or verdict
@@ -222,7 +261,7 @@ class ChannelArbiter:
             return self._reject(source, verdict)
         src = self.sources.get(source)
         if src is not None and not src.dropped and writer != src.writer:
-            if step - src.last_step <= self.hold_steps:
+            if self.silent_steps(src, step) <= self.hold_steps:
                 return self._reject(source, Verdict(
                     False, f"impersonation: a command as {source[:40]!r} from another writer than the "
                            f"one it joined with", "impersonation"))
@@ -238,7 +277,9 @@ class ChannelArbiter:
             self.log.append(f"step {step}: {source} joined")
         if src.last_step >= answers_step:
             verdict = Verdict(True, repeat=True)
-        src.last_step = max(src.last_step, answers_step)
+        else:
+            src.last_step = answers_step
+            src.next_step = max(answers_step + 1, next_step)
         for ch, v in update.items():
             owner = self.owners.get(ch)
             if owner != source:
@@ -251,6 +292,7 @@ class ChannelArbiter:
             src.claimed.add(ch)
             j = self._devices[ch[0]][0]
             self.cmd[j, CHANNEL_INDEX[ch[1]]] = v
+            self.revision += 1
         return verdict
 
     def switch(self, source: str, channels: list[Channel], activate: bool, step: int) -> tuple[bool, str]:
@@ -302,6 +344,7 @@ class ChannelArbiter:
         j = self._devices[ch[0]][0]
         k = CHANNEL_INDEX[ch[1]]
         self.cmd[j, k] = self.cmd0[j, k]
+        self.revision += 1
         self.log.append(f"step {step}: {ch[0]}.{ch[1]} fail-safe to {self.cmd0[j, k]:.6g} ({why})")
 
     def enforce_hold(self, step: int) -> None:
@@ -310,13 +353,14 @@ class ChannelArbiter:
         if not self.hold:
             return
         for name in {o for o in self.owners.values()}:
-            src = self.sources[name]
-            if step - src.last_step > self.hold_steps:
+            if self.silent_steps(self.sources[name], step) > self.hold_steps:
                 self.release(name, step, f"{name} silent for {self.hold_time:g} s")
 
     def waiting_for(self, step: int) -> list[str]:
-        """Lockstep: joined, not dropped sources that have not answered ``step``."""
-        return [s.name for s in self.sources.values() if not s.dropped and s.last_step < step]
+        """Lockstep: joined, not dropped sources that declared a step ``<= step`` as
+        their next and have not answered ``step``."""
+        return [s.name for s in self.sources.values()
+                if not s.dropped and s.last_step < step and s.next_step <= step]
 
     def owner_table(self) -> tuple[list[str], list[str]]:
         names, owners = [], []

@@ -156,8 +156,11 @@ def init_ros(ros_argv: Sequence[str]) -> None:
     rclpy.init(args=list(ros_argv), signal_handler_options=SignalHandlerOptions.NO)
 
 
-def running() -> bool:
-    """Neither a stop signal nor a shutdown of the context."""
+def running(context=None) -> bool:
+    """Neither a stop signal nor a shutdown of ``context`` (default: rclpy's default
+    context, looked up at each call; the plant's 1 ms loop passes its node's)."""
+    if context is not None:
+        return not STOP.requested and context.ok()
     import rclpy
     return not STOP.requested and rclpy.ok()
 
@@ -173,7 +176,7 @@ def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
     and every callback of the process then share one thread, with no hand-over between
     threads on the 1 ms path)."""
     import rclpy
-    from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+    from rclpy.executors import ExternalShutdownException
     from rclpy.experimental import EventsExecutor
 
     from upfc_ros.config import ConfigError
@@ -199,12 +202,10 @@ def spin_node(make_node: Callable, ros_argv: Sequence[str]) -> int:
         gc.freeze()
         # The EventsExecutor halves the DDS round trip (measured: 0.22 vs 0.35 ms) but
         # hangs if a callback raises: every callback of our nodes is @guarded. Spin in
-        # short slices and look for a stop signal in between.
-        # rclpy 9's EventsExecutor cannot call a callback that takes the MessageInfo
-        # (SystemError "null argument to internal routine", measured): a node that needs
-        # the writer's GUID (the plant: its command policy) spins the wait-set executor.
-        executor = SingleThreadedExecutor() if any(getattr(n, "message_info", False) for n in nodes) \
-            else EventsExecutor()
+        # short slices and look for a stop signal in between. (It cannot call a callback
+        # that takes the MessageInfo, SystemError in rclpy 9: the plant takes its
+        # commands with their MessageInfo itself, outside the executor.)
+        executor = EventsExecutor()
         for n in nodes:
             executor.add_node(n)
         drive = getattr(node, "drive", None)

@@ -5,20 +5,24 @@ on DDS, behind the executables ``ac_dc_regulator``, ``lead_lag_damper``,
 It wraps the same controller class the in-process runs use, built by
 :func:`upfc_ros.control.registry.make_controller` from a scenario entry
 (``--scenario S --controller NAME``) or from options (``--case``, ``--preset``, ...).
-It subscribes ``/grid/state`` and answers *every* state with one ``UpfcCommand``
-answering that step: the controller's channel values when it is active and due, an
-empty command otherwise (so the lockstep plant knows it is alive). When it is active
-and due is decided by :class:`~upfc_ros.control.schedule.Window` from the state's step
-and sim time, as in-process: it starts bumplessly at ``start_time`` by ``reset`` from
-the applied command in the state, stops answering with values after ``stop_time``.
+It subscribes ``/grid/state`` and answers the states at its sample instants with one
+``UpfcCommand`` each, answering that step with the controller's channel values and
+declaring the next step it will answer (``next_step``,
+:meth:`~upfc_ros.control.schedule.Window.next_step`): a lockstep plant waits for it only
+then, so a controller sampled every 10 ms costs one exchange in ten. A state at a step
+it declared but where it does not run (the first state, a start rounded down) is
+answered with an empty command and a new ``next_step``. When it is active and due is
+decided by :class:`~upfc_ros.control.schedule.Window` from the state's step and sim
+time, as in-process: it starts bumplessly at ``start_time`` by ``reset`` from the
+applied command in the state, stops answering with values after ``stop_time``.
 A state from another plant run (``run_id`` changed, the step or the topology version
 going backwards: the plant restarted under it) makes it start over the same way, from
 the new run's applied command (no bump from its old internal state).
 
 Estimates travel on ``/upfc/estimate``; references on ``/upfc/reference``. A damper
 applies the estimate that answered a state just before it processes the next one (the
-order of :mod:`upfc_ros.control.loop`); with ``--wait-estimate`` it waits for that
-estimate (up to ``ESTIMATE_WAIT``), and holds its first state until it has heard the
+order of :mod:`upfc_ros.control.loop`); with ``--wait-estimate``, before a state at
+which it runs, it waits for the estimate answering the step before (up to ``ESTIMATE_WAIT``), and holds its first state until it has heard the
 estimator at all (up to ``FIRST_ESTIMATE_WAIT``; exact lockstep equivalence). A
 re-published state (the lockstep plant repeats state 0 until every controller has
 answered) is answered again with the same messages: what went out before a reader
@@ -90,6 +94,10 @@ class ControllerNode(Node):
         self.last_estimate_step = -1
         self.heard_estimator = False  # an estimate from another node came (or waiting was given up)
         self.last_answer: list[tuple] = []  # (publisher, message) that answered last_step
+        self.promised = 0  # the step this node declared it answers next (the plant may wait for it)
+        self.cmd_msg = convert.CommandMessage(self.spec.name)  # reused for every answer
+        self.states_in = self.answers = 0
+        self.cpu = (math.nan, math.nan)  # CPU s of this (the main) thread at the first and the last state
         self.pending = []  # states waiting for the previous step's estimate
         self.pending_since = 0.0
         self.cmd_pub = self.create_publisher(UpfcCommand, T.COMMAND.name, T.COMMAND.qos())
@@ -162,10 +170,14 @@ class ControllerNode(Node):
         self.get_logger().warning(f"new plant run ({why}): starting over from its applied command")
         self.window = Window(self.spec.start, self.spec.stop, self.ctrl.sample_period)
         self.last_step = self.last_estimate_step = -1
+        self.promised = 0
         self.early_estimates, self.pending, self.last_answer = [], [], []
 
     @guarded
     def on_state(self, msg) -> None:
+        self.states_in += 1
+        now = time.thread_time()
+        self.cpu = (now if self.states_in == 1 else self.cpu[0], now)
         why = self._new_run(msg)
         if why:
             self._restart(why)
@@ -192,7 +204,7 @@ class ControllerNode(Node):
         if self.pending and time.monotonic() - self.pending_since > wait:
             what = "no estimator heard" if first else "estimate for the previous state missing"
             self.get_logger().warning(f"{what} after {wait:g} s; going on")
-            self.last_estimate_step = self.last_step
+            self.last_estimate_step = self.last_step if first else int(self.pending[0].step) - 1
             self.heard_estimator = True
             self._drain()
 
@@ -205,8 +217,9 @@ class ControllerNode(Node):
                 self.last_estimate_step = max(self.last_estimate_step, item[0])
             self.early_estimates = [e for e in self.early_estimates if e[0] >= k]
             if self.wait_estimate and (not self.heard_estimator if self.last_step < 0
-                                       else 0 <= self.last_estimate_step < self.last_step):
-                # the estimate answering the previous state is still on its way; the
+                                       else 0 <= self.last_estimate_step < k - 1
+                                       and self.window.would_run(k, float(msg.sim_time), self._dt(msg))):
+                # it runs at k and the estimate answering k - 1 is still on its way; the
                 # first state waits until the estimator is heard at all, so that a
                 # subscription matched late cannot lose the first estimates (a
                 # damper then ran on psi2_hat = 0 through ROS and not in-process)
@@ -216,13 +229,22 @@ class ControllerNode(Node):
             if k > self.last_step:
                 self._answer(msg, k)
 
+    def _dt(self, msg) -> float:
+        """The plant's step (s), from the state's sim time and step."""
+        k = int(msg.step)
+        return float(msg.sim_time) / k if k else self.case.dt
+
     def _answer(self, msg, k: int) -> None:
+        """Run the controller on the state of step ``k`` if it is due, and answer when it
+        ran or the plant waits for it (``k`` at or past the step it declared)."""
         self.last_step = k
+        t, dt = float(msg.sim_time), self._dt(msg)
+        starts, due = self.window.advance(k, t, dt)
         self.last_answer = []
+        if not due and k < self.promised:
+            return  # not a sample instant, and the plant does not wait for this node at k
         snap = convert.msg_to_snapshot(msg)
-        t = snap.t
         update = {}
-        starts, due = self.window.advance(k, t, t / k if k else self.case.dt)  # the plant's dt
         if starts:
             self.ctrl.reset(snap.command, snap)
         if due:
@@ -239,9 +261,21 @@ class ControllerNode(Node):
                                        source=self.spec.name)
                 pe.stamp = convert.stamp(t)
                 self.last_answer.append((self.est_pub, pe))
-        self.last_answer.append((self.cmd_pub, convert.update_to_msg(update, self.spec.name, k, t)))
+        self.promised = self.window.next_step(k, dt)
+        self.last_answer.append((self.cmd_pub, self.cmd_msg.fill(update, k, t, self.promised)))
+        self.answers += 1
         for pub, sent in self.last_answer:
             pub.publish(sent)
+
+    def destroy_node(self) -> None:
+        """Log the states taken and answered, and the main thread's CPU time per state
+        (from the first state to the last: the executor's wake-ups, the messages and the
+        controller's updates; docs/graph.md, "Measured")."""
+        if self.states_in > 1:
+            self.get_logger().info(f"{self.states_in} states in, {self.answers} answered, main thread "
+                                   f"{(self.cpu[1] - self.cpu[0]) / (self.states_in - 1) * 1e3:.3f} ms "
+                                   "of CPU per state")
+        super().destroy_node()
 
     def _user_controller(self, scenario: str):
         """A user's class built from its ROS parameters (:func:`controller_node.user_options`)."""

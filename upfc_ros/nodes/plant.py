@@ -21,7 +21,8 @@ CLOSING_LINE = re.compile(  # what Plant._summary logs
     r"(?P<steps>\d+) steps \([\d.]+ s of sim time\) in (?P<wall_s>[\d.]+) s of wall time after step 0: "
     r"(?P<steps_per_s>\d+) steps/s, real-time factor (?P<rtf>[\d.]+), (?P<overruns>\d+) overruns, "
     r"(?P<rejected>\d+) rejected commands, command latency p50 (?P<p50_ms>[\d.]+|nan) ms "
-    r"p99 (?P<p99_ms>[\d.]+|nan) ms over (?P<commands>\d+) commands")
+    r"p99 (?P<p99_ms>[\d.]+|nan) ms over (?P<commands>\d+) commands"
+    r"(?:, main thread (?P<cpu_ms>[\d.]+) ms of CPU per step)?")
 
 OPTIONS = (
     option("--case", default="two_machine", help="case name or YAML path (default two_machine)"),
@@ -67,7 +68,7 @@ OPTIONS = (
 def parse_closing_line(log: str) -> dict[str, float] | None:
     """The figures of the last closing line in a plant's log text, or None if it has none."""
     found = list(CLOSING_LINE.finditer(log))
-    return {k: float(v) for k, v in found[-1].groupdict().items()} if found else None
+    return {k: float(v) for k, v in found[-1].groupdict().items() if v is not None} if found else None
 
 
 def build_parser():

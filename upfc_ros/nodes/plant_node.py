@@ -7,7 +7,7 @@ graph:
 =========================  ===============================  =================================
 topic / service            type                             what
 =========================  ===============================  =================================
-``/clock``                 rosgraph_msgs/Clock              simulated time, with each state
+``/clock``                 rosgraph_msgs/Clock              simulated time, with each state (if subscribed)
 ``/grid/state``            upfc_ros_msgs/GridState          snapshot every ``decimation`` steps
 ``/grid/_state_preview``   upfc_ros_msgs/GridState          the same, decimated in wall time (live view)
 ``/upfc/command``          upfc_ros_msgs/UpfcCommand        controllers' channel values (in)
@@ -21,9 +21,11 @@ topic / service            type                             what
 
 Commands are admitted by the command policy of
 :class:`~upfc_ros.control.schedule.ChannelArbiter` (``command_sources``, ``takeover``):
-in lockstep each source is bound to the DDS publisher GUID of its first accepted
-command (``MessageInfo.publisher_gid``, which rclpy 9 gives a two-argument callback;
-not in real time, see ``message_info``).
+in both modes each source is bound to the DDS publisher GUID of its first accepted
+command (``MessageInfo.publisher_gid``). The stepping loop takes the commands itself
+(:meth:`Plant._take_commands`, ``take_message`` with the ``MessageInfo``), outside the
+executor: at the start of each step in real time, while it waits for the answers in
+lockstep (an rcl wait set on the one subscription, :meth:`Plant._await_commands`).
 Each run has an identity (``GridState.run_id``, new at each start), from which a
 controller that outlives a plant restart learns it must start over.
 
@@ -43,20 +45,22 @@ Modes:
   The latest accepted value of each channel is applied, so commands are taken
   best effort (a lost one is superseded 1 ms later; no acknowledgements).
 * ``lockstep``: after publishing the state of step ``k`` the plant waits until every
-  joined controller has answered ``k`` (a controller that is not due answers with an
-  empty command), then applies the merged command and integrates. With nothing to wait
-  for, it serves the other callbacks (events, the service, joining controllers,
-  diagnostics) every ``POLL_STEPS`` steps. The per-step order is
+  joined controller that declared ``k`` as its next step (``UpfcCommand.next_step``,
+  :meth:`~upfc_ros.control.schedule.Window.next_step`) has answered ``k``, then applies
+  the merged command and integrates. It serves the executor's callbacks (events, the
+  services, diagnostics) every ``POLL_STEPS`` steps, and while a wait gets no answer. The per-step order is
   that of :mod:`upfc_ros.control.loop`, so the trajectory equals the in-process run of
   the same scenario. A controller silent for ``lockstep_timeout`` s of wall time is
   dropped and its channels fail safe. With ``expect`` set, step 0 waits (re-publishing
   its state) until those controllers have joined.
 
-One thread does everything: the stepping loop runs the executor itself while it waits
-(:meth:`Plant.drive`), for the next slot in real time or for the answers in lockstep, so
-commands are taken in and the next step starts with no hand-over between threads and
-no lock; measured against a stepping thread beside the executor's thread, it halved the
-overruns. In real time every thread of the process, the DDS threads included, runs
+One thread does everything: the stepping loop runs the executor itself (:meth:`Plant.drive`:
+the events, the services, the diagnostics timer, composed controllers) while it waits
+for the next slot in real time, and takes the commands itself, so the next step starts
+with no hand-over between threads and no lock; measured against a stepping thread
+beside the executor's thread, it halved the overruns. The 1 ms path reuses its
+messages (:class:`~upfc_ros.convert.StateMessage`, one ``Clock``), publishes ``/clock``
+only while it has a subscriber, and logs nothing but throttled rejections. In real time every thread of the process, the DDS threads included, runs
 under SCHED_FIFO where the privilege exists (``rt_priority``; the controllers run below
 it, docs/graph.md, "How the processes run").
 
@@ -75,6 +79,7 @@ import uuid
 import rclpy
 from rclpy.duration import Duration
 from rclpy.executors import ExternalShutdownException
+from rclpy.impl.implementation_singleton import rclpy_implementation as _rclpy
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from upfc_ros_msgs.msg import GridEvent, GridState, PlantDiagnostics, UpfcCommand
@@ -146,22 +151,22 @@ class Plant(Node):
         self.rejections_logged = ThrottledLog(self.get_logger(), REJECTION_LOG_PERIOD)  # per (source, kind)
         self.names = ({b.name for b in c.buses}, {b.name for b in c.branches}, set(self.sim.machine_names))
         self.clock_pub = self.create_publisher(Clock, T.CLOCK.name, T.CLOCK.qos())
+        self.clock_msg = Clock()
+        self.clock_wanted = False  # /clock has a subscriber (looked up every POLL_STEPS steps)
         self.state_pub = self.create_publisher(GridState, T.STATE.name, T.STATE.qos())
         self.preview = StatePreview(self)  # /grid/_state_preview: the live view's feed (docs/foxglove.md)
         self.diag_pub = self.create_publisher(PlantDiagnostics, T.DIAGNOSTICS.name, T.DIAGNOSTICS.qos())
         # Real time applies the latest command of each channel (best effort, see
-        # upfc_ros.topics); lockstep waits for every answer.
-        # Lockstep: a two-argument callback gets the MessageInfo, the writer's GUID (rclpy
-        # counts the callback's parameters; the @guarded wrapper's are *args), and the
-        # process spins the wait-set executor (spin_node: rclpy 9's EventsExecutor
-        # cannot serve such a callback). Real time keeps the EventsExecutor: on the
-        # wait-set executor a composed real-time plant answered 17 commands in 2 s
-        # (p50 97 ms), so there sources are not bound to writers (docs/graph.md).
-        self.message_info = self.mode == "lockstep"
-        self.create_subscription(UpfcCommand, T.COMMAND.name,
-                                 (lambda msg, info: self.on_command(msg, info)) if self.message_info
-                                 else (lambda msg: self.on_command(msg, None)),
-                                 T.COMMAND.qos(self.mode, reader=True))
+        # upfc_ros.topics); lockstep waits for every answer. The stepping loop takes
+        # the commands itself with their MessageInfo (the writer's GUID, for the
+        # command policy, and the DDS reception time, for the latency): the executor
+        # never sees this subscription (``subscriptions`` below), whose callback is
+        # never called. A callback taking the MessageInfo is not an option: rclpy 9's
+        # EventsExecutor fails on it with a SystemError (measured), and the wait-set
+        # executor that serves it ran the lockstep plant 20-30 % slower.
+        self.cmd_sub = self.create_subscription(UpfcCommand, T.COMMAND.name, _taken_by_the_loop,
+                                                T.COMMAND.qos(self.mode, reader=True))
+        self._wait_set = _rclpy.WaitSet(1, 0, 0, 0, 0, 0, self.context.handle)
         self.create_service(SwitchSource, T.SWITCH[0], self.on_switch)
         self.create_service(ResetRun, T.RESET[0], self.on_reset)
         self.create_subscription(GridEvent, T.EVENTS.name, self.on_event, T.EVENTS.qos(reader=True))
@@ -172,11 +177,11 @@ class Plant(Node):
         self.overruns = 0
         self.resyncs = 0
         self.dropped: list[str] = []
-        self.published_at: dict[int, float] = {}
+        self.published_at: dict[int, int] = {}  # step -> ns of the system clock (DDS's timestamps' clock)
         self.latency = LatencyHistogram()  # since the start of the run
         self.snaps = []
-        self.t_run: tuple[float, int] | None = None  # (wall s, step) when step 0 was done
-        self.t_end: float | None = None  # wall s when stepping stopped
+        self.t_run: tuple[float, int, float] | None = None  # (wall s, step, thread CPU s) when step 0 was done
+        self.t_end: tuple[float, float] | None = None  # (wall s, thread CPU s) when stepping stopped
         self._diag_prev = (time.monotonic(), 0)
         self.create_timer(1.0, self.on_diagnostics)
         allowed = self.arb.policy.allowed
@@ -196,6 +201,7 @@ class Plant(Node):
         self.vdc0 = self.sim.snapshot().vdc.copy()
         self.run_id = uuid.uuid4().hex[:16]
         self.state_msg = None
+        self.applied = -1  # the arbiter's revision last applied to the simulator
 
     def _policy(self, case, sources: str, takeover: str) -> CommandPolicy:
         """The command policy of the options: the scenario's controllers on their
@@ -214,6 +220,12 @@ class Plant(Node):
         every = {(u.name, ch) for u in case.upfcs for ch in CHANNEL_INDEX}
         return CommandPolicy({n: set(every) for n in names}, takeover)
 
+    @property
+    def subscriptions(self):
+        """The subscriptions the executor serves: all but ``/upfc/command``, which the
+        stepping loop takes itself (:meth:`_take_commands`)."""
+        return (s for s in super().subscriptions if s is not self.cmd_sub)
+
     # ---------------------------------------------------------- stepping loop
     def drive(self, executor) -> None:
         """Step in the calling thread, running ``executor``'s callbacks while waiting."""
@@ -221,7 +233,7 @@ class Plant(Node):
         self._run()
 
     def _running(self) -> bool:
-        return not self.stop and running()
+        return not self.stop and running(self.context)
 
     def _idle(self, seconds: float) -> None:
         """Run callbacks for up to ``seconds`` (returns after the first one, or after
@@ -231,17 +243,47 @@ class Plant(Node):
         time left in the schedule it is called only every ``POLL_STEPS`` steps."""
         self.spinner.once(min(seconds, STOP.SLICE))
 
+    def _take_commands(self) -> int:
+        """Offer every command waiting on ``/upfc/command`` (:meth:`on_command`), each
+        with its ``MessageInfo``; return how many were taken."""
+        handle, n = self.cmd_sub.handle, 0
+        with handle:
+            while (got := handle.take_message(UpfcCommand, False)) is not None:
+                self.on_command(*got)
+                n += 1
+        return n
+
+    def _await_commands(self, seconds: float) -> None:
+        """Lockstep: block until a command is waiting, for up to ``seconds`` (at most a
+        stop-signal slice). Composed, the controllers answer from this thread: run the
+        executor instead (up to 1 ms, then look at the commands again)."""
+        seconds = min(max(seconds, 0.0), STOP.SLICE)
+        if self.compose:
+            self.spinner.once(min(seconds, 1e-3))
+            return
+        ws = self._wait_set
+        ws.clear_entities()
+        ws.add_subscription(self.cmd_sub.handle)
+        ws.wait(int(seconds * 1e9))
+
     def _publish(self, k: int) -> None:
+        """Publish the state of step ``k`` (and ``/clock`` while it has a subscriber)."""
         snap = self.sim.snapshot()
         if self.traj_out and (not self.snaps or self.snaps[-1].step != k):
             self.snaps.append(snap)  # once per step (step 0 may be re-published)
-        self.published_at[k] = time.monotonic()
-        self.published_at.pop(k - 5000, None)
         if self.state_msg is None:
             self.state_msg = convert.StateMessage(snap)
             self.state_msg.msg.run_id = self.run_id
-        self.state_pub.publish(self.state_msg.fill(snap))
-        self.preview.offer(self.state_msg.msg)
+        msg = self.state_msg.fill(snap)
+        self.published_at[k] = time.time_ns()
+        self.published_at.pop(k - 5000, None)
+        self.state_pub.publish(msg)
+        self.preview.offer(msg)
+        if k % POLL_STEPS == 0:
+            self.clock_wanted = self.publish_clock and self.clock_pub.get_subscription_count() > 0
+        if self.clock_wanted:
+            convert.set_stamp(self.clock_msg.clock, snap.t)
+            self.clock_pub.publish(self.clock_msg)
 
     def _run(self) -> None:
         try:
@@ -258,7 +300,7 @@ class Plant(Node):
         except Exception as exc:  # noqa: BLE001 - report, keep the node up
             self.get_logger().error(f"stepping stopped: {exc!r}")
         finally:
-            self.t_end = time.monotonic()
+            self.t_end = (time.monotonic(), time.thread_time())
             if self.duration > 0 and not self.stop:
                 self._finish()
                 rclpy.try_shutdown()
@@ -286,38 +328,40 @@ class Plant(Node):
         t_anchor, k_anchor = time.monotonic(), sim.step_index
         while self._running():
             k = sim.step_index
+            self._take_commands()  # what came in since the last step
             sim.apply_due_events()
             self.arb.enforce_hold(k)  # real time only (the arbiter knows)
             self._flush_log()
             published = k % self.decimation == 0
             if published:
                 self._publish(k)
-                if self.publish_clock:
-                    self.clock_pub.publish(Clock(clock=convert.stamp(sim.t)))
             if n_end is not None and k >= n_end:
                 return
             if self.mode == "lockstep":
-                if not (published and self._wait_answers(k)) and k % POLL_STEPS == 0:
+                if published:
+                    self._wait_answers(k)
+                if k % POLL_STEPS == 0:  # the executor: events, services, diagnostics (no command waits there)
                     self._idle(0.0)
                 self._flush_log()
                 if not self._running():
                     return
             try:
-                sim.set_command(self.arb.cmd)
+                if self.arb.revision != self.applied:  # validated and copied only when it moved
+                    sim.set_command(self.arb.cmd)
+                    self.applied = self.arb.revision
                 sim.step()
             except Diverged as exc:
                 self.diverged = str(exc)
                 if self.duration > 0:
                     self.get_logger().error(f"the simulation diverged: {exc}; stepping stopped")
                 return
-            if k == 0:
-                self.t_run = (time.monotonic(), sim.step_index)  # the run proper starts after step 0
+            if k == 0:  # the run proper starts after step 0
+                self.t_run = (time.monotonic(), sim.step_index, time.thread_time())
             if self.mode == "realtime":
                 t_anchor, k_anchor = self._pace(t_anchor, k_anchor, sim.step_index, dt)
 
-    def _wait_answers(self, k: int) -> bool:
-        """Lockstep: run callbacks until every controller has answered ``k``; return
-        whether any answer was waited for."""
+    def _wait_answers(self, k: int) -> None:
+        """Lockstep: take commands until every controller due at ``k`` has answered it."""
         start = time.monotonic()
         if k == 0 and self.expect:
             while self._running() and not self.expect <= {s for s, v in self.arb.sources.items()
@@ -329,14 +373,18 @@ class Plant(Node):
                     break
                 deadline = time.monotonic() + 0.2
                 while self._running() and time.monotonic() < deadline:
-                    self._idle(deadline - time.monotonic())
+                    self._idle(0.0)  # joining composed controllers, the services
+                    self._await_commands(deadline - time.monotonic())
+                    self._take_commands()
                 self._publish(0)  # messages sent before a subscriber matched are lost
             start = time.monotonic()
         waited = False
         while self._running():
+            if not self._take_commands() and waited and not self.compose:
+                self._idle(0.0)  # a slice without an answer: serve the events and services meanwhile
             waiting = self.arb.waiting_for(k)
             if not waiting:
-                return waited
+                return
             waited = True
             left = self.timeout - (time.monotonic() - start)
             if left <= 0:
@@ -344,9 +392,8 @@ class Plant(Node):
                     self.arb.release(name, k, f"{name} silent for {self.timeout:g} s (lockstep)")
                     self.dropped.append(name)
                     self.get_logger().warning(f"lockstep: dropped {name} at step {k}")
-                return waited
-            self._idle(left)
-        return waited
+                return
+            self._await_commands(left)
 
     def _pace(self, t_anchor: float, k_anchor: int, k: int, dt: float) -> tuple[float, int]:
         """Real time: run callbacks until step ``k`` is due at ``t_anchor + (k -
@@ -390,35 +437,41 @@ class Plant(Node):
 
     def _summary(self) -> None:
         """The closing line: the steps after step 0 over the wall time they took (to the
-        end of stepping; the wait for subscribers' acknowledgements is not counted)."""
+        end of stepping; the wait for subscribers' acknowledgements is not counted), and
+        the CPU time of the stepping thread (the process's main thread) per step."""
         if self.t_run is None:
             return
-        t_end = self.t_end if self.t_end is not None else time.monotonic()
+        t_end, cpu_end = self.t_end if self.t_end is not None else (time.monotonic(), time.thread_time())
         wall = t_end - self.t_run[0]
         steps = self.sim.step_index - self.t_run[1]
+        cpu = (cpu_end - self.t_run[2]) / max(steps, 1)
         p50, p99 = self.latency.percentiles()
         self.get_logger().info(
             f"{steps} steps ({steps * self.sim.dt:.3f} s of sim time) in {wall:.3f} s of wall time "
             f"after step 0: {steps / max(wall, 1e-9):.0f} steps/s, real-time factor "
             f"{steps * self.sim.dt / max(wall, 1e-9):.3f}, {self.overruns} overruns, "
             f"{self.arb.rejected} rejected commands, command latency p50 {p50 * 1e3:.2f} ms "
-            f"p99 {p99 * 1e3:.2f} ms over {self.latency.count} commands")
+            f"p99 {p99 * 1e3:.2f} ms over {self.latency.count} commands, main thread {cpu * 1e3:.3f} ms "
+            f"of CPU per step")
 
     # ---------------------------------------------------------- callbacks
     @guarded
-    def on_command(self, msg, info) -> None:
-        now = time.monotonic()
+    def on_command(self, msg, info: dict) -> None:
+        """Offer one command taken with its ``MessageInfo`` (``publisher_gid``: the
+        writer the source is bound to; ``received_timestamp``: ns of the system clock,
+        when DDS received it, the end point of the command latency)."""
         n = len(msg.devices)
         update = convert.msg_to_update(msg) if n <= self.arb.max_entries else {}  # too long: not read
         mask_ok = all(convert.mask_is_valid(d.channel_mask) for d in msg.devices[:self.arb.max_entries])
-        gid = info.get("publisher_gid") if info else None
         verdict = self.arb.offer(msg.source, update, int(msg.answers_step), self.sim.step_index, mask_ok,
-                                 writer=bytes(gid["data"]) if gid else None, now=now, n_entries=n)
-        self._flush_log()
+                                 writer=bytes(info["publisher_gid"]["data"]), now=time.monotonic(),
+                                 n_entries=n, next_step=int(msg.next_step))
+        if self.arb.log:
+            self._flush_log()
         if verdict.accepted:
             sent = self.published_at.get(int(msg.answers_step))
             if sent is not None and not verdict.repeat:  # an answer to a re-published state 0: once
-                self.latency.add(now - sent)
+                self.latency.add((info["received_timestamp"] - sent) * 1e-9)
         else:
             self._log_rejection(msg.source, verdict)
 
@@ -523,6 +576,12 @@ class Plant(Node):
         self.stop = True
         self._finish()
         super().destroy_node()
+
+
+def _taken_by_the_loop(msg) -> None:
+    """The ``/upfc/command`` subscription's callback, which no executor calls (the
+    plant's loop takes the commands: :meth:`Plant._take_commands`)."""
+    raise AssertionError("/upfc/command is taken by the plant's loop, not by an executor")
 
 
 def make_nodes(o: argparse.Namespace) -> list:
