@@ -16,7 +16,10 @@ starve the instrument) and ``/grid/diagnostics``. Reports:
   plant's wall clock when it published) of two states received in a row, less the
   nominal time of the steps between them that the watcher lost, longer than
   ``--hold-time`` (lockstep: longer than the plant's waits for the silent controllers,
-  ``LOCKSTEP_TIMEOUT`` = 1 s for each in turn, plus the hold time); and the longest such gap;
+  ``LOCKSTEP_TIMEOUT`` = 1 s for each in turn, plus the hold time); and the ``LONGEST``
+  longest gaps with the step after each. A state published again (the lockstep plant
+  repeats state 0 until the scenario's controllers joined) counts as the plant alive, so
+  the start-up wait is no gap;
 - non-finite states (goal 0): states with a NaN or inf in any float field, and the
   plant's ``diverged`` events on ``/grid/executed_events`` (a diverged run stops
   stepping: the soak ends there, with the cycles done);
@@ -32,6 +35,7 @@ run (``--cycles 10``) is ``test/integration/test_soak.py``.
 from __future__ import annotations
 
 import argparse
+import heapq
 import json
 import math
 import os
@@ -45,6 +49,7 @@ from pathlib import Path
 
 SCENARIO = "two_machine_leadlag"
 LOCKSTEP_TIMEOUT = 1.0  # s: the plant's --lockstep-timeout default
+LONGEST = 5  # the longest gaps reported, with the step after each
 WATCHER_PRIORITY = 5  # SCHED_FIFO of this process: below the controllers' (10) and the plant's (50)
 GOALS = {"stalls": 0, "non_finite_states": 0, "diverged_events": 0, "rss_growth_mb": 10.0, "not_retaken": 0}
 
@@ -70,6 +75,7 @@ class Watch:
         self.lock = threading.Lock()
         self.states = self.lost = self.stalls = self.non_finite = 0
         self.max_gap_ns = 0
+        self.longest: list[tuple[int, int]] = []  # min-heap of the LONGEST longest (gap ns, step)
         self.last: tuple[int, int] | None = None  # (step, source time ns)
         self.diag = None
         self.diverged: list[str] = []
@@ -102,7 +108,12 @@ class Watch:
                 self.max_gap_ns = max(self.max_gap_ns, gap)
                 self.stalls += gap > self.hold_ns
                 self.lost += lost
-            if self.last is None or msg.step > self.last[0]:
+                heapq.heappush(self.longest, (gap, int(msg.step)))
+                if len(self.longest) > LONGEST:
+                    heapq.heappop(self.longest)
+            if self.last is None or msg.step >= self.last[0]:
+                # a state published again (the lockstep plant repeats state 0 until the
+                # scenario's controllers joined) is the plant alive: the start-up wait is no stall
                 self.last = (msg.step, src)
 
     def on_diag(self, msg) -> None:
@@ -224,6 +235,7 @@ def soak(cycles: int, hold_time: float = 0.1, retake_timeout: float = 60.0, logd
                 "hold_time_s": hold_time, "stall_threshold_s": watch.hold_ns / 1e9,
                 "wall_s": time.monotonic() - t0, "states": watch.states, "states_lost_by_watcher": watch.lost,
                 "stalls": watch.stalls, "max_gap_ms": watch.max_gap_ns / 1e6,
+                "longest_gaps": [{"step": k, "gap_ms": g / 1e6} for g, k in sorted(watch.longest, reverse=True)],
                 "non_finite_states": watch.non_finite, "diverged_events": len(watch.diverged),
                 "diverged": watch.diverged, "not_retaken": len(not_retaken), "not_retaken_cycles": not_retaken,
                 "retake_median_s": statistics.median(retakes) if retakes else math.nan,
@@ -248,7 +260,8 @@ def main() -> int:
     os.environ.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 50))
     print(f"soak: {args.cycles} SIGKILL + restart cycles of each controller of {SCENARIO} ({args.mode}, hold time "
           f"{args.hold_time:g} s); load average {os.getloadavg()[0]:.1f}", flush=True)
-    signal.signal(signal.SIGTERM, lambda *_: sys.exit(143))  # stop the graph on the way out
+    for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):  # stop the graph on the way out (SIGINT
+        signal.signal(sig, lambda s, _: sys.exit(128 + s))  # too: a shell ignores it in a background job)
 
     def progress(i: int, w: Watch) -> None:
         if i % 10 == 0 or i == args.cycles:
@@ -258,8 +271,9 @@ def main() -> int:
     r = soak(args.cycles, args.hold_time, args.retake_timeout, progress=progress, mode=args.mode)
     print(f"{r['cycles']} of {r['cycles_asked']} cycles of {', '.join(r['controllers'])} in {r['wall_s']:.0f} s wall; "
           f"{r['states']} states seen ({r['states_lost_by_watcher']} lost by the best-effort watcher)")
+    longest = ", ".join(f"{g['gap_ms']:.0f} ms (before step {g['step']})" for g in r["longest_gaps"])
     print(f"  plant stalls beyond {r['stall_threshold_s'] * 1e3:g} ms: {r['stalls']} (goal 0); "
-          f"longest gap between states {r['max_gap_ms']:.1f} ms")
+          f"longest gaps between states {longest}")
     print(f"  non-finite states: {r['non_finite_states']} (goal 0); diverged events: {r['diverged_events']}")
     print(f"  plant RSS: {r['rss_start_mb']:.1f} MB at start, {r['rss_after_first_cycle_mb'] or math.nan:.1f} MB after the "
           f"first cycle, {r['rss_end_mb']:.1f} MB at the end: growth {r['rss_growth_mb']:+.2f} MB (goal < 10)")

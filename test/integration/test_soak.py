@@ -32,6 +32,8 @@ def test_kill_restart_cycles_of_each_controller_leave_the_plant_stepping(tmp_pat
     assert f["not_retaken"] == 0, f["not_retaken_cycles"]          # every restart took its channels back
     assert f["plant_alive"] and f["diverged_events"] == 0 and f["non_finite_states"] == 0, f
     assert f["stall_threshold_s"] == 2.5 and f["stalls"] == 0 and f["max_gap_ms"] < 2500, f
+    # the longest gaps are reported with their steps, the first being the longest
+    assert f["longest_gaps"][0]["gap_ms"] == f["max_gap_ms"] and len(f["longest_gaps"]) == 5, f
     # it stepped on between the kills: a retake counts only in diagnostics of a step 1.5
     # hold times (750 steps) past its kill, so each cycle adds at least that many states
     # (how many more depends on the machine's speed while the restarts start up)
