@@ -62,7 +62,7 @@ from ..analysis.run_metrics import run_metrics
 from ..config import ConfigError, Section, number, read_config
 from ..grid.case import Case
 from ..grid.events import Event, parse_event
-from ..scenario import Scenario, load_scenario
+from ..scenario import ControllerSpec, Scenario, load_scenario
 from .presets import preset_path
 from .registry import CONTROLLER_TYPES, resolve_params, run_scenario
 
@@ -127,6 +127,23 @@ def load_spec(name_or_path: str | Path) -> TuningSpec:
     return parse_spec(data, src)
 
 
+def _entry(sc: Scenario, name: str) -> ControllerSpec:
+    return next(c for c in sc.controllers if c.name == name)
+
+
+def _with_entry(sc: Scenario, name: str, **changes) -> Scenario:
+    """``sc`` with its controller entry ``name`` changed by ``changes`` (its fields)."""
+    entry = dataclasses.replace(_entry(sc, name), **changes)
+    return dataclasses.replace(sc, controllers=tuple(entry if c.name == name else c for c in sc.controllers))
+
+
+def _check_parameter(src: str, key: str, name: str, ctype: str) -> None:
+    """Refuse ``name`` (at ``key`` of ``src``) unless it is a parameter of controller type ``ctype``."""
+    allowed = CONTROLLER_TYPES[ctype].parameters
+    if name not in allowed:
+        raise ConfigError(src, key, f"unknown parameter for {ctype}; allowed: {', '.join(allowed)}")
+
+
 def parse_spec(data: Any, src: str = "<dict>") -> TuningSpec:
     Section(src, "", data, _TOP)  # a mapping of the known keys
     for k in ("scenario", "controller", "parameters", "faults"):
@@ -139,9 +156,8 @@ def parse_spec(data: Any, src: str = "<dict>") -> TuningSpec:
         raise ConfigError(src, "controller", f"no controller {ctrl!r} in scenario {sc.name}; "
                                            f"its controllers: {', '.join(names) or 'none'}")
     if "base_preset" in data:
-        entry = dataclasses.replace(names[ctrl], preset=str(data["base_preset"]))
-        resolve_params(entry, sc.case)  # a missing preset is an error here, naming its file
-        sc = dataclasses.replace(sc, controllers=tuple(entry if c.name == ctrl else c for c in sc.controllers))
+        sc = _with_entry(sc, ctrl, preset=str(data["base_preset"]))
+        resolve_params(_entry(sc, ctrl), sc.case)  # a missing preset is an error here, naming its file
     ctype = names[ctrl].type
     raw = data["parameters"]
     if not isinstance(raw, Mapping) or not raw:
@@ -149,8 +165,7 @@ def parse_spec(data: Any, src: str = "<dict>") -> TuningSpec:
     ranges: dict[str, tuple[float, float]] = {}
     for k, r in raw.items():
         key = f"parameters.{k}"
-        if k not in CONTROLLER_TYPES[ctype].parameters:
-            raise ConfigError(src, key, f"unknown parameter for {ctype}; allowed: {', '.join(CONTROLLER_TYPES[ctype].parameters)}")
+        _check_parameter(src, key, k, ctype)
         if not isinstance(r, Sequence) or isinstance(r, str) or len(r) != 2:
             raise ConfigError(src, key, f"expected a range [LO, HI], got {r!r}")
         lo, hi = number(src, key, r[0], finite=True), number(src, key, r[1], finite=True)
@@ -164,15 +179,12 @@ def parse_spec(data: Any, src: str = "<dict>") -> TuningSpec:
     held: dict[str, float] = {}
     for k, v in held_raw.items():
         key = f"held.{k}"
-        if k not in CONTROLLER_TYPES[ctype].parameters:
-            raise ConfigError(src, key, f"unknown parameter for {ctype}; allowed: {', '.join(CONTROLLER_TYPES[ctype].parameters)}")
+        _check_parameter(src, key, k, ctype)
         if k in ranges:
             raise ConfigError(src, key, f"{k} is both tuned (parameters.{k}) and held; keep one")
         held[str(k)] = number(src, key, v, finite=True)
     if held:  # every member, the baseline and the written preset see the held values
-        entry = next(c for c in sc.controllers if c.name == ctrl)
-        entry = dataclasses.replace(entry, params={**entry.params, **held})
-        sc = dataclasses.replace(sc, controllers=tuple(entry if c.name == ctrl else c for c in sc.controllers))
+        sc = _with_entry(sc, ctrl, params={**_entry(sc, ctrl).params, **held})
     starts_raw = data.get("starts") or {}
     if not isinstance(starts_raw, Mapping):
         raise ConfigError(src, "starts", "expected a mapping ENTRY: TIME (s) or ENTRY: clearing")
