@@ -255,11 +255,18 @@ def main() -> int:
     ap.add_argument("--mode", choices=("realtime", "lockstep"), default="realtime",
                     help="the graph's mode (default realtime)")
     ap.add_argument("--json", metavar="PATH", help="also write the figures as JSON to PATH")
+    ap.add_argument("--udp", action="store_true",
+                    help="carry the graph over UDP only (discovery range SUBNET, FASTDDS_BUILTIN_TRANSPORTS=UDPv4) "
+                         "instead of the LOCALHOST default, where rmw_fastrtps always adds shared memory")
     args = ap.parse_args()
-    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+    if args.udp:
+        os.environ.update(ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET", FASTDDS_BUILTIN_TRANSPORTS="UDPv4")
+    else:
+        os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     os.environ.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 50))
-    print(f"soak: {args.cycles} SIGKILL + restart cycles of each controller of {SCENARIO} ({args.mode}, hold time "
-          f"{args.hold_time:g} s); load average {os.getloadavg()[0]:.1f}", flush=True)
+    transport = "UDP only" if args.udp else "LOCALHOST: shared memory"
+    print(f"soak: {args.cycles} SIGKILL + restart cycles of each controller of {SCENARIO} ({args.mode}, {transport}, "
+          f"hold time {args.hold_time:g} s); load average {os.getloadavg()[0]:.1f}", flush=True)
     for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):  # stop the graph on the way out (SIGINT
         signal.signal(sig, lambda s, _: sys.exit(128 + s))  # too: a shell ignores it in a background job)
 
@@ -281,7 +288,7 @@ def main() -> int:
           f"{r['not_retaken']} {r['not_retaken_cycles'][:5]}; rejected commands {r['rejected_commands']}; "
           f"plant alive at the end: {r['plant_alive']}; load average {os.getloadavg()[0]:.1f}")
     if args.json:
-        Path(args.json).write_text(json.dumps(r, indent=1))
+        Path(args.json).write_text(json.dumps({**r, "transport": transport}, indent=1))
     ok = r["cycles"] == r["cycles_asked"] and all(r[k] <= v if isinstance(v, float) else r[k] == v
                                                   for k, v in GOALS.items())
     print("goals met" if ok else "GOALS NOT MET", flush=True)
