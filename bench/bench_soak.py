@@ -74,7 +74,6 @@ class Watch:
         self.hold_ns, self.dt_ns = int(hold_time * 1e9), int(dt * 1e9)
         self.lock = threading.Lock()
         self.states = self.lost = self.stalls = self.non_finite = 0
-        self.max_gap_ns = 0
         self.longest: list[tuple[int, int]] = []  # min-heap of the LONGEST longest (gap ns, step)
         self.last: tuple[int, int] | None = None  # (step, source time ns)
         self.diag = None
@@ -105,7 +104,6 @@ class Watch:
             if self.last is not None and msg.step > self.last[0]:
                 lost = msg.step - self.last[0] - 1
                 gap = src - self.last[1] - lost * self.dt_ns  # less the steps lost by the watcher
-                self.max_gap_ns = max(self.max_gap_ns, gap)
                 self.stalls += gap > self.hold_ns
                 self.lost += lost
                 heapq.heappush(self.longest, (gap, int(msg.step)))
@@ -115,6 +113,10 @@ class Watch:
                 # a state published again (the lockstep plant repeats state 0 until the
                 # scenario's controllers joined) is the plant alive: the start-up wait is no stall
                 self.last = (msg.step, src)
+
+    @property
+    def max_gap_ns(self) -> int:
+        return max(self.longest)[0] if self.longest else 0
 
     def on_diag(self, msg) -> None:
         with self.lock:
@@ -261,10 +263,11 @@ def main() -> int:
     args = ap.parse_args()
     if args.udp:
         os.environ.update(ROS_AUTOMATIC_DISCOVERY_RANGE="SUBNET", FASTDDS_BUILTIN_TRANSPORTS="UDPv4")
+        transport = "UDP only"
     else:
         os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
+        transport = "LOCALHOST: shared memory"
     os.environ.setdefault("ROS_DOMAIN_ID", str(150 + os.getpid() % 50))
-    transport = "UDP only" if args.udp else "LOCALHOST: shared memory"
     print(f"soak: {args.cycles} SIGKILL + restart cycles of each controller of {SCENARIO} ({args.mode}, {transport}, "
           f"hold time {args.hold_time:g} s); load average {os.getloadavg()[0]:.1f}", flush=True)
     for sig in (signal.SIGTERM, signal.SIGINT, signal.SIGHUP):  # stop the graph on the way out (SIGINT
